@@ -1,0 +1,153 @@
+/*
+ * libfast.h -- the whole public ABI of libfast, orcawind's turbine library.
+ *
+ * A turbine (rotor, nacelle, tower) driven by the prescribed motion of the
+ * body it stands on. The host owns that body (its mass includes the
+ * turbine's); libfast returns only the aerodynamic loads.
+ *
+ * Life cycle, as FMI co-simulation:
+ *
+ *   lf_create / lf_create_from_file   read a turbine model, allocate
+ *   lf_set_*                          wind, time step, rotor speed, pitch
+ *   lf_bind_*                         hand over caller-owned arrays (once)
+ *   lf_start(t0)                      read the kinematics at t0, initial loads
+ *   lf_step(t) ... lf_step(t)         sub-step to t, write loads and outputs
+ *   lf_destroy                        free
+ *
+ * Frames and units: SI, right-handed global frame with z up (OpenFAST's
+ * inertial frame); angles in radians at this interface. Output channels use
+ * OpenFAST's names and units (see lf_output_name / lf_output_unit).
+ *
+ * Kinematics array (LF_KIN_SIZE doubles), all of the tower-base point, in
+ * the global frame:
+ *   [0..2]   position
+ *   [3..11]  orientation R (body-to-global rotation matrix, row-major:
+ *            R[i][j] at 3 + 3*i + j); a vector v_b in the body frame is
+ *            R v_b in the global frame
+ *   [12..14] linear velocity
+ *   [15..17] angular velocity
+ *   [18..20] linear acceleration
+ *   [21..23] angular acceleration
+ * The turbine's own frame at the tower base has x downwind for zero
+ * heading (the rotor faces -x), z along the tower.
+ *
+ * Loads array (LF_LOADS_SIZE doubles): aerodynamic force [0..2] (N) and
+ * moment [3..5] (N m) on the turbine, in the global frame, about the
+ * tower-base point.
+ *
+ * Every function returns an lf_status; on error the message is kept in the
+ * instance (lf_last_error). Nothing here calls exit() or abort(), and no
+ * state is shared between instances.
+ *
+ * Versioning: LF_VERSION_MAJOR changes when a call, an array layout or a
+ * status code changes meaning; LF_VERSION_MINOR when something is added;
+ * LF_VERSION_PATCH for fixes. A host checks lf_version() against the
+ * header it was built with.
+ */
+#ifndef LIBFAST_H
+#define LIBFAST_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* cffi-begin */
+#define LF_VERSION_MAJOR 0
+#define LF_VERSION_MINOR 1
+#define LF_VERSION_PATCH 0
+
+#define LF_KIN_SIZE 24
+#define LF_LOADS_SIZE 6
+
+/* Status codes. */
+#define LF_OK 0
+#define LF_ERR_NULL 1        /* a null handle or pointer argument */
+#define LF_ERR_MODEL 2       /* the turbine model is malformed or inconsistent */
+#define LF_ERR_UNBOUND 3     /* lf_start/lf_step before the arrays were bound */
+#define LF_ERR_TIME 4        /* a step backwards in time, or a bad time step */
+#define LF_ERR_STATE 5       /* a call out of order (e.g. lf_step before lf_start) */
+#define LF_ERR_ARGUMENT 6    /* an argument out of its range */
+#define LF_ERR_NUMERIC 7     /* non-finite input kinematics or results */
+#define LF_ERR_IO 8          /* a file could not be read */
+
+typedef struct lf_turbine lf_turbine;
+
+/* Version of the library as "MAJOR.MINOR.PATCH"; fills the numbers if the
+ * pointers are non-null. */
+const char *lf_version(int *major, int *minor, int *patch);
+
+/* Build a turbine from the text of an orcawind turbine model (the format
+ * `orcawind export-turbine` writes). On failure *out is NULL and, if
+ * errbuf is non-null, the reason (with the line number) is written there. */
+int lf_create(const char *model_text, size_t length, lf_turbine **out,
+              char *errbuf, size_t errbuf_size);
+
+/* As lf_create, reading the model from a file. */
+int lf_create_from_file(const char *path, lf_turbine **out, char *errbuf,
+                        size_t errbuf_size);
+
+/* Free the instance. Safe on NULL. */
+void lf_destroy(lf_turbine *t);
+
+/* The message of the last error of this instance ("" if none). */
+const char *lf_last_error(const lf_turbine *t);
+
+/* Internal time step of the turbine (s); the default is the model's. */
+int lf_set_time_step(lf_turbine *t, double dt);
+
+/* Steady wind as InflowWind's WindType 1: horizontal speed at the
+ * reference height, power-law exponent, propagation direction (rad, about
+ * z, 0 = towards +x) and upflow angle (rad, positive upwards). Heights are
+ * measured from z = 0 (mean sea level). */
+int lf_set_wind_steady(lf_turbine *t, double speed, double ref_height,
+                       double shear_exponent, double direction,
+                       double upflow);
+
+/* Prescribed rotor speed (rad/s, positive clockwise seen from upwind). */
+int lf_set_rotor_speed(lf_turbine *t, double omega);
+
+/* Prescribed blade pitch angles (rad), one per blade. */
+int lf_set_blade_pitch(lf_turbine *t, const double *pitch, int n);
+
+/* Initial rotor azimuth (rad, 0 = blade 1 up). Before lf_start. */
+int lf_set_azimuth(lf_turbine *t, double azimuth);
+
+/* Caller-owned arrays, bound once; lf_step reads and writes them in place.
+ * kinematics: LF_KIN_SIZE doubles (input, valid at the time passed to the
+ * next lf_start/lf_step); loads: LF_LOADS_SIZE doubles (output, at the
+ * terminal sub-step); outputs: lf_output_count() doubles (output).
+ * mean_loads is optional: LF_LOADS_SIZE doubles, the loads averaged over
+ * the sub-steps of the last lf_step. */
+int lf_bind_kinematics(lf_turbine *t, const double *kinematics);
+int lf_bind_loads(lf_turbine *t, double *loads);
+int lf_bind_outputs(lf_turbine *t, double *outputs, int n);
+int lf_bind_mean_loads(lf_turbine *t, double *mean_loads);
+
+/* Number of output channels, their names and units (OpenFAST's). Name and
+ * unit are NULL for an index out of range. */
+int lf_output_count(const lf_turbine *t);
+const char *lf_output_name(const lf_turbine *t, int i);
+const char *lf_output_unit(const lf_turbine *t, int i);
+
+/* Initialise at time t0 with the kinematics in the bound array. */
+int lf_start(lf_turbine *t, double t0);
+
+/* Advance to time t_end (>= the current time) in sub-steps of at most the
+ * turbine time step; the sub-step count comes from the time markers, so
+ * t_end need not be a multiple of it. The kinematics are interpolated
+ * between those of the previous call and those now in the bound array
+ * (taken as valid at t_end): linearly for positions, velocities and
+ * accelerations, along the relative rotation for the orientation. */
+int lf_step(lf_turbine *t, double t_end);
+
+/* Current time of the instance (s). */
+double lf_time(const lf_turbine *t);
+/* cffi-end */
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* LIBFAST_H */

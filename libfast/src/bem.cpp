@@ -1,0 +1,167 @@
+#include "bem.hpp"
+
+#include <cmath>
+
+namespace lf {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kEps = 1e-6;
+
+struct Residual {
+    double value, a, ap;
+};
+
+double prandtl(double c, double sphi) { return 2.0 / kPi * std::acos(std::exp(-c / std::fabs(sphi))); }
+
+// Ning's residual at inflow angle phi, with the induction factors it implies.
+Residual residual(double phi, const ElementInflow &in, const Polar &polar, const BemSwitches &sw) {
+    const double s = std::sin(phi), c = std::cos(phi);
+    const Coefficients k = polar(phi - in.theta);
+    const double cn = k.cl * c + (sw.ai_drag ? k.cd * s : 0.0);
+    const double ct = k.cl * s - (sw.ti_drag ? k.cd * c : 0.0);
+    double f = 1.0;
+    if (in.tip_const >= 0.0) f *= prandtl(in.tip_const, s);
+    if (in.hub_const >= 0.0) f *= prandtl(in.hub_const, s);
+    f = std::max(f, 1e-4);
+
+    const double kk = in.solidity * cn / (4.0 * f * s * s);
+    const double kp = sw.tan_ind ? in.solidity * ct / (4.0 * f * s * c) : 0.0;
+    const double lambda = in.vy / in.vx;
+    Residual r{};
+    if (phi > 0.0) {
+        if (kk <= 2.0 / 3.0) {
+            r.a = kk / (1.0 + kk);
+        } else {  // Buhl's empirical high-thrust region, continuous with the momentum branch
+            const double g1 = 2.0 * f * kk - (10.0 / 9.0 - f);
+            const double g2 = 2.0 * f * kk - f * (4.0 / 3.0 - f);
+            const double g3 = 2.0 * f * kk - (25.0 / 9.0 - 2.0 * f);
+            r.a = std::fabs(g3) < 1e-6 ? 1.0 - 1.0 / (2.0 * std::sqrt(g2)) : (g1 - std::sqrt(g2)) / g3;
+        }
+        r.value = s / (1.0 - r.a) - c / lambda * (1.0 - kp);
+    } else {  // propeller-brake region
+        r.a = kk > 1.0 ? kk / (kk - 1.0) : 0.0;
+        r.value = s * (1.0 - kk) - c / lambda * (1.0 - kp);
+    }
+    r.ap = sw.tan_ind ? kp / (1.0 - kp) : 0.0;
+    return r;
+}
+
+// Brent's method on [lo, hi] with f(lo), f(hi) of opposite signs.
+template <class F>
+double brent(F &&f, double lo, double hi, double flo, double fhi, double tol, int max_iter, int &iterations) {
+    double a = lo, b = hi, fa = flo, fb = fhi;
+    double c = a, fc = fa, d = b - a, e = d;
+    for (iterations = 0; iterations < max_iter; ++iterations) {
+        if ((fb > 0) == (fc > 0)) {
+            c = a, fc = fa;
+            d = e = b - a;
+        }
+        if (std::fabs(fc) < std::fabs(fb)) {
+            a = b, b = c, c = a;
+            fa = fb, fb = fc, fc = fa;
+        }
+        const double tol1 = 2.0 * 1e-15 * std::fabs(b) + 0.5 * tol;
+        const double m = 0.5 * (c - b);
+        if (std::fabs(m) <= tol1 || fb == 0.0) return b;
+        if (std::fabs(e) >= tol1 && std::fabs(fa) > std::fabs(fb)) {
+            double p, q, r;
+            const double s = fb / fa;
+            if (a == c) {  // secant
+                p = 2.0 * m * s;
+                q = 1.0 - s;
+            } else {  // inverse quadratic interpolation
+                q = fa / fc;
+                r = fb / fc;
+                p = s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0));
+                q = (q - 1.0) * (r - 1.0) * (s - 1.0);
+            }
+            if (p > 0) q = -q;
+            else p = -p;
+            if (2.0 * p < std::min(3.0 * m * q - std::fabs(tol1 * q), std::fabs(e * q))) {
+                e = d;
+                d = p / q;
+            } else {
+                d = m;
+                e = m;
+            }
+        } else {
+            d = m;
+            e = m;
+        }
+        a = b, fa = fb;
+        b += std::fabs(d) > tol1 ? d : (m > 0 ? tol1 : -tol1);
+        fb = f(b);
+    }
+    return b;
+}
+
+ElementSolution finish(const ElementInflow &in, const Polar &polar, double phi, double a, double ap) {
+    ElementSolution out;
+    out.phi = phi;
+    out.a = a;
+    out.ap = ap;
+    out.alpha = phi - in.theta;
+    const double ux = in.vx * (1.0 - a), uy = in.vy * (1.0 + ap);
+    out.w = std::sqrt(ux * ux + uy * uy);
+    const Coefficients k = polar(out.alpha);
+    const double s = std::sin(phi), c = std::cos(phi);
+    out.cn = k.cl * c + k.cd * s;
+    out.ct = k.cl * s - k.cd * c;
+    out.cm = k.cm;
+    return out;
+}
+
+}  // namespace
+
+ElementSolution solve_element(const ElementInflow &in, const Polar &polar, const BemSwitches &sw,
+                              double phi_guess, bool have_guess) {
+    // No momentum balance without both a through-flow and a rotation: the
+    // element sees the undisturbed relative wind.
+    if (!(in.vx > 1e-6 && in.vy > 1e-6)) return finish(in, polar, std::atan2(in.vx, in.vy), 0.0, 0.0);
+
+    auto f = [&](double phi) { return residual(phi, in, polar, sw).value; };
+    double lo = 0, hi = 0, flo = 0, fhi = 0;
+    bool bracketed = false;
+    int evaluations = 0;
+    if (have_guess && phi_guess > kEps && phi_guess < 0.5 * kPi) {
+        for (double width : {1e-3, 2e-2}) {
+            lo = std::max(kEps, phi_guess - width);
+            hi = std::min(0.5 * kPi, phi_guess + width);
+            flo = f(lo);
+            fhi = f(hi);
+            evaluations += 2;
+            if ((flo > 0) != (fhi > 0)) {
+                bracketed = true;
+                break;
+            }
+        }
+    }
+    if (!bracketed) {
+        lo = kEps, hi = 0.5 * kPi;
+        flo = f(lo), fhi = f(hi);
+        evaluations += 2;
+        if ((flo > 0) == (fhi > 0)) {
+            if (f(-0.25 * kPi) < 0 && f(-kEps) > 0) {
+                lo = -0.25 * kPi, hi = -kEps;
+            } else {
+                lo = 0.5 * kPi, hi = kPi - kEps;
+            }
+            flo = f(lo), fhi = f(hi);
+            evaluations += 4;
+        }
+    }
+    int iterations = 0;
+    const double phi = brent(f, lo, hi, flo, fhi, sw.tolerance, sw.max_iter, iterations);
+    const Residual r = residual(phi, in, polar, sw);
+    ElementSolution out = finish(in, polar, phi, r.a, r.ap);
+    out.iterations = evaluations + iterations + 1;
+    return out;
+}
+
+ElementSolution solution_for_induction(const ElementInflow &in, const Polar &polar, double a, double ap) {
+    const double phi = std::atan2(in.vx * (1.0 - a), in.vy * (1.0 + ap));
+    return finish(in, polar, phi, a, ap);
+}
+
+}  // namespace lf

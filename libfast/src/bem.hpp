@@ -1,0 +1,37 @@
+// Blade-element momentum solution of one element, in the single-variable
+// inflow-angle form of Ning (2014, "A simple solution method for the blade
+// element momentum equations with guaranteed convergence", Wind Energy 17):
+// the residual is continuous in the inflow angle on a known bracket, so a
+// bracketed root finder always converges.
+#pragma once
+
+#include "model.hpp"
+#include "polar.hpp"
+
+namespace lf {
+
+struct ElementInflow {
+    double vx;         // wind normal to the rotor cone, relative to the element, + downwind (m/s)
+    double vy;         // in-plane, relative, + against the blade motion (m/s)
+    double theta;      // twist + pitch (rad)
+    double solidity;   // B c / (2 pi r)
+    double tip_const;  // B (R - r) / (2 r), or negative without tip loss
+    double hub_const;  // B (r - R_hub) / (2 R_hub), or negative without hub loss
+};
+
+struct ElementSolution {
+    double phi = 0, a = 0, ap = 0;  // inflow angle (rad), axial and tangential induction
+    double alpha = 0, w = 0;        // angle of attack (rad), relative speed (m/s)
+    double cn = 0, ct = 0, cm = 0;  // normal (+ downwind), tangential (+ with rotation), moment
+    int iterations = 0;
+};
+
+// Solves for the inflow angle, starting the search around `phi_guess` (the
+// previous sub-step's solution) and widening to Ning's brackets if needed.
+ElementSolution solve_element(const ElementInflow &in, const Polar &polar, const BemSwitches &sw,
+                              double phi_guess, bool have_guess);
+
+// The loads for imposed induction factors (after a skewed-wake correction).
+ElementSolution solution_for_induction(const ElementInflow &in, const Polar &polar, double a, double ap);
+
+}  // namespace lf

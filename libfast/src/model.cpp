@@ -1,0 +1,242 @@
+#include "model.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <map>
+#include <sstream>
+
+namespace lf {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// Splits the text into lines and whitespace-separated tokens, dropping
+// comments (from '#') and blank lines, and keeps the line numbers.
+class Lexer {
+  public:
+    explicit Lexer(std::string_view text) {
+        int number = 0;
+        size_t start = 0;
+        while (start <= text.size()) {
+            size_t end = text.find('\n', start);
+            if (end == std::string_view::npos) end = text.size();
+            ++number;
+            std::string_view line = text.substr(start, end - start);
+            size_t hash = line.find('#');
+            if (hash != std::string_view::npos) line = line.substr(0, hash);
+            std::vector<std::string> tokens;
+            std::istringstream in{std::string(line)};
+            for (std::string tok; in >> tok;) tokens.push_back(tok);
+            if (!tokens.empty()) lines_.push_back({number, std::move(tokens)});
+            start = end + 1;
+        }
+    }
+    bool done() const { return pos_ >= lines_.size(); }
+    const std::vector<std::string> &tokens() const { return lines_[pos_].tokens; }
+    int number() const { return done() ? last_number() : lines_[pos_].number; }
+    void next() { ++pos_; }
+
+  private:
+    struct Line {
+        int number;
+        std::vector<std::string> tokens;
+    };
+    int last_number() const { return lines_.empty() ? 0 : lines_.back().number; }
+    std::vector<Line> lines_;
+    size_t pos_ = 0;
+};
+
+struct ParseError {
+    std::string message;
+};
+
+[[noreturn]] void fail(int line, const std::string &what) {
+    throw ParseError{"line " + std::to_string(line) + ": " + what};
+}
+
+double to_number(const std::string &tok, int line, const std::string &what) {
+    char *end = nullptr;
+    double v = std::strtod(tok.c_str(), &end);
+    if (end == tok.c_str() || *end != '\0' || !std::isfinite(v))
+        fail(line, what + ": expected a finite number, got '" + tok + "'");
+    return v;
+}
+
+int to_count(const std::string &tok, int line, const std::string &what, int lo, int hi) {
+    double v = to_number(tok, line, what);
+    if (v != std::floor(v) || v < lo || v > hi)
+        fail(line, what + ": expected an integer in [" + std::to_string(lo) + ", " +
+                       std::to_string(hi) + "], got '" + tok + "'");
+    return static_cast<int>(v);
+}
+
+bool to_flag(const std::string &tok, int line, const std::string &what) {
+    if (tok == "1" || tok == "true") return true;
+    if (tok == "0" || tok == "false") return false;
+    fail(line, what + ": expected 0 or 1, got '" + tok + "'");
+}
+
+void require_tokens(const Lexer &lx, size_t n, const std::string &what) {
+    if (lx.tokens().size() != n)
+        fail(lx.number(), what + ": expected " + std::to_string(n) + " values, got " +
+                              std::to_string(lx.tokens().size()));
+}
+
+void read_blade(Lexer &lx, TurbineModel &m, int count) {
+    m.nodes.resize(count);
+    for (int i = 0; i < count; ++i) {
+        if (lx.done()) fail(lx.number(), "blade_nodes: table ends after " + std::to_string(i) + " of " + std::to_string(count) + " rows");
+        require_tokens(lx, 7, "blade node " + std::to_string(i + 1) +
+                                  " (span curve_ac sweep_ac curve_ang_deg twist_deg chord airfoil)");
+        const auto &t = lx.tokens();
+        int ln = lx.number();
+        BladeNode &n = m.nodes[i];
+        n.span = to_number(t[0], ln, "blade node span");
+        n.curve_ac = to_number(t[1], ln, "blade node curve_ac");
+        n.sweep_ac = to_number(t[2], ln, "blade node sweep_ac");
+        n.curve_ang = to_number(t[3], ln, "blade node curve_ang_deg") * kDeg;
+        n.twist = to_number(t[4], ln, "blade node twist_deg") * kDeg;
+        n.chord = to_number(t[5], ln, "blade node chord");
+        n.airfoil = to_count(t[6], ln, "blade node airfoil", 1, 100000) - 1;
+        if (n.chord <= 0) fail(ln, "blade node chord: expected > 0, got '" + t[5] + "'");
+        if (i > 0 && n.span <= m.nodes[i - 1].span)
+            fail(ln, "blade node span: expected increasing spans, got " + t[0] + " after " +
+                         std::to_string(m.nodes[i - 1].span));
+        lx.next();
+    }
+}
+
+void read_airfoil(Lexer &lx, AirfoilTable &af, int rows, int index) {
+    std::string what = "airfoil " + std::to_string(index + 1);
+    for (int i = 0; i < rows; ++i) {
+        if (lx.done()) fail(lx.number(), what + ": table ends after " + std::to_string(i) + " of " + std::to_string(rows) + " rows");
+        require_tokens(lx, 4, what + " row (alpha_deg cl cd cm)");
+        const auto &t = lx.tokens();
+        int ln = lx.number();
+        double a = to_number(t[0], ln, what + " alpha_deg") * kDeg;
+        if (!af.alpha.empty() && a <= af.alpha.back())
+            fail(ln, what + " alpha_deg: expected strictly increasing angles, got " + t[0]);
+        af.alpha.push_back(a);
+        af.cl.push_back(to_number(t[1], ln, what + " cl"));
+        af.cd.push_back(to_number(t[2], ln, what + " cd"));
+        af.cm.push_back(to_number(t[3], ln, what + " cm"));
+        lx.next();
+    }
+}
+
+void check_model(const TurbineModel &m, int end_line) {
+    auto bad = [&](const std::string &s) { fail(end_line, "inconsistent model: " + s); };
+    if (m.tip_radius <= 0) bad("tip_radius must be > 0");
+    if (m.hub_radius < 0 || m.hub_radius >= m.tip_radius) bad("hub_radius must be in [0, tip_radius)");
+    if (m.nodes.size() < 2) bad("at least 2 blade nodes are needed");
+    if (m.airfoils.empty()) bad("no airfoil tables");
+    if (m.time_step <= 0) bad("time_step must be > 0");
+    if (m.air_density <= 0) bad("air_density must be > 0");
+    double length = m.tip_radius - m.hub_radius;
+    if (std::fabs(m.nodes.front().span) > 1e-6 * length)
+        bad("the first blade node must be at the root (span 0)");
+    if (std::fabs(m.nodes.back().span - length) > 0.01 * length)
+        bad("the last blade node span (" + std::to_string(m.nodes.back().span) +
+            ") differs from tip_radius - hub_radius (" + std::to_string(length) + ") by more than 1 %");
+    for (size_t i = 0; i < m.nodes.size(); ++i)
+        if (m.nodes[i].airfoil >= static_cast<int>(m.airfoils.size()))
+            bad("blade node " + std::to_string(i + 1) + " uses airfoil " +
+                std::to_string(m.nodes[i].airfoil + 1) + " but only " +
+                std::to_string(m.airfoils.size()) + " are given");
+    for (size_t i = 0; i < m.airfoils.size(); ++i)
+        if (m.airfoils[i].alpha.size() < 2) bad("airfoil " + std::to_string(i + 1) + " needs at least 2 rows");
+}
+
+}  // namespace
+
+bool parse_model(std::string_view text, TurbineModel &m, std::string &error) {
+    try {
+        Lexer lx(text);
+        if (lx.done() || lx.tokens().size() != 2 || lx.tokens()[0] != "orcawind-turbine")
+            fail(lx.number(), "expected the header 'orcawind-turbine 1'");
+        if (lx.tokens()[1] != "1") fail(lx.number(), "unsupported model format version '" + lx.tokens()[1] + "' (this libfast reads 1)");
+        lx.next();
+
+        using Setter = std::function<void(const std::string &, int, const std::string &)>;
+        auto number = [](double &dst, double scale = 1.0) {
+            return Setter([&dst, scale](const std::string &tok, int ln, const std::string &key) {
+                dst = to_number(tok, ln, key) * scale;
+            });
+        };
+        auto flag = [](bool &dst) {
+            return Setter([&dst](const std::string &tok, int ln, const std::string &key) { dst = to_flag(tok, ln, key); });
+        };
+        std::map<std::string, Setter> scalars = {
+            {"name", [&](const std::string &tok, int, const std::string &) { m.name = tok; }},
+            {"num_blades", [&](const std::string &tok, int ln, const std::string &key) { m.num_blades = to_count(tok, ln, key, 1, 3); }},
+            {"tip_radius", number(m.tip_radius)},
+            {"hub_radius", number(m.hub_radius)},
+            {"precone_deg", number(m.precone, kDeg)},
+            {"shaft_tilt_deg", number(m.shaft_tilt, kDeg)},
+            {"overhang", number(m.overhang)},
+            {"twr2shft", number(m.twr2shft)},
+            {"tower_length", number(m.tower_length)},
+            {"air_density", number(m.air_density)},
+            {"kinematic_viscosity", number(m.kinematic_viscosity)},
+            {"time_step", number(m.time_step)},
+            {"tip_loss", flag(m.bem.tip_loss)},
+            {"hub_loss", flag(m.bem.hub_loss)},
+            {"tan_ind", flag(m.bem.tan_ind)},
+            {"ai_drag", flag(m.bem.ai_drag)},
+            {"ti_drag", flag(m.bem.ti_drag)},
+            {"skew_model", flag(m.bem.skew_model)},
+            {"curvature", flag(m.bem.curvature)},
+            {"skew_factor", number(m.bem.skew_factor)},
+            {"tolerance", number(m.bem.tolerance)},
+            {"max_iter", [&](const std::string &tok, int ln, const std::string &key) { m.bem.max_iter = to_count(tok, ln, key, 1, 10000); }},
+        };
+
+        bool seen_end = false;
+        int expected_airfoils = -1;
+        while (!lx.done()) {
+            const auto tokens = lx.tokens();
+            const std::string &key = tokens[0];
+            int ln = lx.number();
+            if (key == "end") {
+                seen_end = true;
+                lx.next();
+                break;
+            }
+            if (key == "blade_nodes") {
+                require_tokens(lx, 2, "blade_nodes");
+                int count = to_count(tokens[1], ln, "blade_nodes", 2, 10000);
+                lx.next();
+                read_blade(lx, m, count);
+            } else if (key == "airfoils") {
+                require_tokens(lx, 2, "airfoils");
+                expected_airfoils = to_count(tokens[1], ln, "airfoils", 1, 10000);
+                lx.next();
+            } else if (key == "airfoil") {
+                require_tokens(lx, 2, "airfoil");
+                int rows = to_count(tokens[1], ln, "airfoil rows", 2, 100000);
+                lx.next();
+                m.airfoils.emplace_back();
+                read_airfoil(lx, m.airfoils.back(), rows, static_cast<int>(m.airfoils.size()) - 1);
+            } else {
+                auto it = scalars.find(key);
+                if (it == scalars.end()) fail(ln, "unknown key '" + key + "'");
+                require_tokens(lx, 2, key);
+                it->second(tokens[1], ln, key);
+                lx.next();
+            }
+        }
+        if (!seen_end) fail(lx.number(), "missing 'end' line (is the file truncated?)");
+        if (!lx.done()) fail(lx.number(), "unexpected content after 'end'");
+        if (expected_airfoils >= 0 && expected_airfoils != static_cast<int>(m.airfoils.size()))
+            fail(lx.number(), "airfoils: announced " + std::to_string(expected_airfoils) + " tables, found " +
+                                  std::to_string(m.airfoils.size()));
+        check_model(m, lx.number());
+        return true;
+    } catch (const ParseError &e) {
+        error = e.message;
+        return false;
+    }
+}
+
+}  // namespace lf

@@ -1,0 +1,60 @@
+// The turbine model: what libfast needs to know about a rotor, read from the
+// orcawind turbine-model text format (see docs/turbine-model.md).
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace lf {
+
+struct BladeNode {
+    double span;       // along the pitch axis from the blade root (m)
+    double curve_ac;   // out-of-plane offset of the aerodynamic centre, + downwind (m)
+    double sweep_ac;   // in-plane offset, + against the rotation (m)
+    double curve_ang;  // local out-of-plane inclination, + downwind (rad)
+    double twist;      // (rad), + reduces the angle of attack
+    double chord;      // (m)
+    int airfoil;       // 0-based index into TurbineModel::airfoils
+};
+
+struct AirfoilTable {
+    std::vector<double> alpha;  // (rad), strictly increasing
+    std::vector<double> cl, cd, cm;
+};
+
+struct BemSwitches {
+    bool tip_loss = true;
+    bool hub_loss = true;
+    bool tan_ind = true;    // tangential induction
+    bool ai_drag = true;    // drag in the axial-induction equation
+    bool ti_drag = true;    // drag in the tangential-induction equation
+    bool skew_model = true; // Pitt/Peters skewed-wake redistribution
+    bool curvature = true;  // blade prebend/sweep in element position and orientation
+    double skew_factor = 15.0 * 3.14159265358979323846 / 32.0;
+    double tolerance = 1e-6;  // on the inflow angle (rad)
+    int max_iter = 100;
+};
+
+struct TurbineModel {
+    std::string name;
+    int num_blades = 3;
+    double tip_radius = 0, hub_radius = 0;
+    double precone = 0;      // (rad), OpenFAST sign: negative cones the tips upwind
+    double shaft_tilt = 0;   // (rad), OpenFAST sign: negative lifts the upwind end
+    double overhang = 0;     // yaw axis to rotor apex along the shaft, + downwind (m)
+    double twr2shft = 0;     // tower top to the shaft, vertical (m)
+    double tower_length = 0; // tower base to tower top (m)
+    double air_density = 1.225;
+    double kinematic_viscosity = 1.464e-5;
+    double time_step = 0.02;
+    BemSwitches bem;
+    std::vector<BladeNode> nodes;
+    std::vector<AirfoilTable> airfoils;
+};
+
+// Parse and check a model. On failure returns false with a message that names
+// the line and the key.
+bool parse_model(std::string_view text, TurbineModel &model, std::string &error);
+
+}  // namespace lf

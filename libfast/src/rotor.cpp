@@ -1,0 +1,176 @@
+#include "rotor.hpp"
+
+#include <cmath>
+
+namespace lf {
+
+const char *const kChannelNames[kChannelCount] = {
+    "Azimuth",   "RotSpeed",  "BldPitch1", "BldPitch2", "BldPitch3", "Wind1VelX", "Wind1VelY", "Wind1VelZ",
+    "RtAeroFxh", "RtAeroFyh", "RtAeroFzh", "RtAeroMxh", "RtAeroMyh", "RtAeroMzh", "RtAeroPwr", "RtAeroCp",
+    "RtAeroCt",  "RtAeroCq",  "RtTSR",     "RtVAvgxh",  "RtSkew",    "RtArea",    "AeroFxi",   "AeroFyi",
+    "AeroFzi",   "AeroMxi",   "AeroMyi",   "AeroMzi",   "BEMIter"};
+const char *const kChannelUnits[kChannelCount] = {
+    "deg", "rpm", "deg", "deg", "deg", "m/s", "m/s", "m/s", "N",   "N",   "N", "N-m", "N-m", "N-m", "W",
+    "-",   "-",   "-",   "-",   "m/s", "deg", "m^2", "N",   "N",   "N",   "N-m", "N-m", "N-m", "-"};
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+Rotor::Rotor(const TurbineModel &model) : model_(model) {
+    polars_.reserve(model.airfoils.size());
+    for (const auto &table : model.airfoils) polars_.emplace_back(table);
+
+    const double b = model.num_blades;
+    const auto &mn = model.nodes;
+    const size_t n = mn.size();
+    nodes_.resize(n);
+    for (size_t j = 0; j < n; ++j) {
+        Node &nd = nodes_[j];
+        const bool curved = model.bem.curvature;
+        nd.radius = model.hub_radius + mn[j].span;
+        nd.curve = curved ? mn[j].curve_ac : 0.0;
+        nd.sweep = curved ? mn[j].sweep_ac : 0.0;
+        nd.cos_k = curved ? std::cos(mn[j].curve_ang) : 1.0;
+        nd.sin_k = curved ? std::sin(mn[j].curve_ang) : 0.0;
+        nd.twist = mn[j].twist;
+        nd.chord = mn[j].chord;
+        const double left = j > 0 ? mn[j].span - mn[j - 1].span : 0.0;
+        const double right = j + 1 < n ? mn[j + 1].span - mn[j].span : 0.0;
+        nd.weight = 0.5 * (left + right);
+        nd.solidity = b * nd.chord / (2.0 * kPi * nd.radius);
+        const double r = nd.radius, tip = model.tip_radius, hub = model.hub_radius;
+        nd.tip_const = model.bem.tip_loss ? std::max(0.0, b * (tip - r) / (2.0 * r)) : -1.0;
+        nd.hub_const = model.bem.hub_loss && hub > 0.0 ? std::max(0.0, b * (r - hub) / (2.0 * hub)) : -1.0;
+        nd.polar = mn[j].airfoil;
+    }
+    elements_.resize(n * static_cast<size_t>(model.num_blades));
+
+    const double ct = std::cos(model.shaft_tilt), st = std::sin(model.shaft_tilt);
+    shaft_axis_ = Vec3(ct, 0.0, st);
+    hub_ = Vec3(0.0, 0.0, model.tower_length + model.twr2shft) + model.overhang * shaft_axis_;
+
+    // Swept radius: the largest distance of a node from the shaft axis.
+    const double cc = std::cos(model.precone), sc = std::sin(model.precone);
+    for (const Node &nd : nodes_) {
+        const double radial = nd.radius * cc - nd.curve * sc;
+        swept_radius_ = std::max(swept_radius_, std::fabs(radial));
+    }
+}
+
+void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, const RotorInputs &in, double *loads,
+                     double *ch) {
+    const Mat3 &rot = base.orientation;
+    const Vec3 xs = rot * shaft_axis_;
+    const Vec3 ys = rot * Vec3(0.0, 1.0, 0.0);
+    const Vec3 zs = xs.cross(ys);
+    const Vec3 hub = base.position + rot * hub_;
+    const Vec3 spin = in.omega * xs;
+    const double cc = std::cos(model_.precone), sc = std::sin(model_.precone);
+    const int blades = model_.num_blades;
+    const size_t n = nodes_.size();
+
+    // Pass 1: element positions, frames and relative inflow.
+    Vec3 v_sum = Vec3::Zero();
+    for (int k = 0; k < blades; ++k) {
+        const double psi = in.azimuth + 2.0 * kPi * k / blades;
+        const Vec3 radial = std::cos(psi) * zs - std::sin(psi) * ys;
+        const Vec3 et = xs.cross(radial);
+        const Vec3 ez0 = cc * radial + sc * xs;
+        const Vec3 en0 = cc * xs - sc * radial;
+        for (size_t j = 0; j < n; ++j) {
+            const Node &nd = nodes_[j];
+            Element &el = elements_[k * n + j];
+            const Vec3 arm = nd.radius * ez0 + nd.curve * en0 - nd.sweep * et;
+            el.position = hub + arm;
+            const Vec3 v_struct =
+                base.velocity + base.angular_velocity.cross(el.position - base.position) + spin.cross(arm);
+            el.normal = nd.cos_k * en0 - nd.sin_k * ez0;
+            el.tangential = et;
+            const Vec3 v_rel = wind.at(el.position) - v_struct;
+            v_sum += v_rel;
+            el.inflow.vx = v_rel.dot(el.normal);
+            el.inflow.vy = -v_rel.dot(et);
+            el.inflow.theta = nd.twist + in.pitch[k];
+            el.inflow.solidity = nd.solidity;
+            el.inflow.tip_const = nd.tip_const;
+            el.inflow.hub_const = nd.hub_const;
+        }
+    }
+    const Vec3 v_avg = v_sum / static_cast<double>(blades * n);
+    const double v_axial = v_avg.dot(xs);
+    const Vec3 v_plane = v_avg - v_axial * xs;
+    const double skew = std::atan2(v_plane.norm(), v_axial);
+    const bool skewed = model_.bem.skew_model && v_plane.norm() > 1e-9 && std::fabs(v_axial) > 1e-9;
+    const Vec3 skew_dir = skewed ? Vec3(v_plane.normalized()) : Vec3::Zero();
+
+    // Pass 2: BEM per element, loads integrated along the span.
+    const double rho = model_.air_density;
+    Vec3 force = Vec3::Zero(), moment = Vec3::Zero();
+    long iterations = 0;
+    for (int k = 0; k < blades; ++k) {
+        const double psi = in.azimuth + 2.0 * kPi * k / blades;
+        const Vec3 radial = std::cos(psi) * zs - std::sin(psi) * ys;
+        const double downwind = skewed ? radial.dot(skew_dir) : 0.0;
+        for (size_t j = 0; j < n; ++j) {
+            const Node &nd = nodes_[j];
+            Element &el = elements_[k * n + j];
+            const Polar &polar = polars_[nd.polar];
+            el.solution = solve_element(el.inflow, polar, model_.bem, el.phi_guess, have_guess_);
+            el.phi_guess = el.solution.phi;
+            iterations += el.solution.iterations;
+            if (skewed) {  // Pitt/Peters: more induction on the downwind side of the disc
+                const double chi = (0.6 * el.solution.a + 1.0) * skew;
+                const double factor =
+                    1.0 + model_.bem.skew_factor * nd.radius / model_.tip_radius * std::tan(0.5 * chi) * downwind;
+                el.solution = solution_for_induction(el.inflow, polar, el.solution.a * factor, el.solution.ap);
+            }
+            const ElementSolution &s = el.solution;
+            const double q = 0.5 * rho * s.w * s.w * nd.chord * nd.weight;
+            const Vec3 f = q * (s.cn * el.normal + s.ct * el.tangential);
+            force += f;
+            moment += (el.position - base.position).cross(f);
+        }
+    }
+    have_guess_ = true;
+
+    for (int i = 0; i < 3; ++i) {
+        loads[i] = force[i];
+        loads[3 + i] = moment[i];
+    }
+    const Vec3 m_hub = moment - (hub - base.position).cross(force);
+    const Vec3 zh = std::cos(in.azimuth) * zs - std::sin(in.azimuth) * ys;
+    const Vec3 yh = zh.cross(xs);
+    const Vec3 wind_hub = wind.at(hub);
+    const double area = kPi * swept_radius_ * swept_radius_;
+    const double qa = 0.5 * rho * area * v_axial * v_axial;
+    const double power = m_hub.dot(xs) * in.omega;
+
+    double az = std::fmod(in.azimuth, 2.0 * kPi);
+    if (az < 0) az += 2.0 * kPi;
+    ch[kAzimuth] = az * 180.0 / kPi;
+    ch[kRotSpeed] = in.omega * 30.0 / kPi;
+    for (int k = 0; k < 3; ++k) ch[kBldPitch1 + k] = k < blades ? in.pitch[k] * 180.0 / kPi : 0.0;
+    ch[kWind1VelX] = wind_hub.x();
+    ch[kWind1VelY] = wind_hub.y();
+    ch[kWind1VelZ] = wind_hub.z();
+    ch[kRtAeroFxh] = force.dot(xs);
+    ch[kRtAeroFyh] = force.dot(yh);
+    ch[kRtAeroFzh] = force.dot(zh);
+    ch[kRtAeroMxh] = m_hub.dot(xs);
+    ch[kRtAeroMyh] = m_hub.dot(yh);
+    ch[kRtAeroMzh] = m_hub.dot(zh);
+    ch[kRtAeroPwr] = power;
+    const bool flow = std::fabs(v_axial) > 1e-6;
+    ch[kRtAeroCp] = flow ? power / (qa * v_axial) : 0.0;
+    ch[kRtAeroCt] = flow ? force.dot(xs) / qa : 0.0;
+    ch[kRtAeroCq] = flow ? m_hub.dot(xs) / (qa * swept_radius_) : 0.0;
+    ch[kRtTSR] = flow ? in.omega * swept_radius_ / v_axial : 0.0;
+    ch[kRtVAvgxh] = v_axial;
+    ch[kRtSkew] = skew * 180.0 / kPi;
+    ch[kRtArea] = area;
+    for (int i = 0; i < 6; ++i) ch[kAeroFxi + i] = loads[i];
+    ch[kBEMIter] = static_cast<double>(iterations) / static_cast<double>(blades * n);
+}
+
+}  // namespace lf

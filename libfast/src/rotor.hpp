@@ -1,0 +1,94 @@
+// The rigid rotor on a rigid tower: blade-element geometry and velocities
+// from the tower-base kinematics, a BEM solve per element, and the loads
+// integrated to the tower base.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "bem.hpp"
+#include "kinematics.hpp"
+#include "model.hpp"
+#include "polar.hpp"
+#include "wind.hpp"
+
+namespace lf {
+
+// Output channels, OpenFAST names and units.
+enum Channel : int {
+    kAzimuth,
+    kRotSpeed,
+    kBldPitch1,
+    kBldPitch2,
+    kBldPitch3,
+    kWind1VelX,
+    kWind1VelY,
+    kWind1VelZ,
+    kRtAeroFxh,
+    kRtAeroFyh,
+    kRtAeroFzh,
+    kRtAeroMxh,
+    kRtAeroMyh,
+    kRtAeroMzh,
+    kRtAeroPwr,
+    kRtAeroCp,
+    kRtAeroCt,
+    kRtAeroCq,
+    kRtTSR,
+    kRtVAvgxh,
+    kRtSkew,
+    kRtArea,
+    kAeroFxi,
+    kAeroFyi,
+    kAeroFzi,
+    kAeroMxi,
+    kAeroMyi,
+    kAeroMzi,
+    kBEMIter,
+    kChannelCount
+};
+
+extern const char *const kChannelNames[kChannelCount];
+extern const char *const kChannelUnits[kChannelCount];
+
+// The rotor's time-varying inputs.
+struct RotorInputs {
+    double azimuth = 0.0;  // rad, blade 1
+    double omega = 0.0;    // rad/s about the shaft's +x
+    std::array<double, 3> pitch{0.0, 0.0, 0.0};
+};
+
+class Rotor {
+  public:
+    explicit Rotor(const TurbineModel &model);
+
+    // Evaluates the loads; `loads` gets force and moment about the tower base
+    // (global frame), `channels` every output channel.
+    void evaluate(const Kinematics &base, const SteadyWind &wind, const RotorInputs &in, double *loads,
+                  double *channels);
+
+  private:
+    struct Node {  // constant, per blade node
+        double radius;      // hub radius + span, along the coned pitch axis
+        double curve, sweep, cos_k, sin_k;
+        double twist, chord, weight;  // weight: trapezoidal span length
+        double solidity, tip_const, hub_const;
+        int polar;
+    };
+    struct Element {  // per blade and node, per evaluation
+        Vec3 position, normal, tangential;
+        ElementInflow inflow;
+        ElementSolution solution;
+        double phi_guess = 0.0;
+    };
+
+    TurbineModel model_;
+    std::vector<Polar> polars_;
+    std::vector<Node> nodes_;
+    std::vector<Element> elements_;  // blade-major
+    Vec3 shaft_axis_, hub_;          // in the turbine frame
+    double swept_radius_ = 0.0;
+    bool have_guess_ = false;
+};
+
+}  // namespace lf

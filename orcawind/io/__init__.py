@@ -1,0 +1,1 @@
+"""Readers and writers: OpenFAST decks, the libfast turbine model, MCAP recordings."""

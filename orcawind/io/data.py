@@ -1,0 +1,44 @@
+"""Locating the data the project runs on: the OpenFAST deck shipped in the rosco wheel."""
+
+from __future__ import annotations
+
+from importlib import metadata
+from pathlib import Path
+
+from ..errors import OrcawindError
+
+ROSCO_CASES = "Examples/Test_Cases/IEA-15-240-RWT"
+INSTALL_HINT = "install it with: pip install --no-deps rosco==2.10.6"
+
+
+def rosco_root() -> Path:
+    """The installed rosco distribution's site-packages root."""
+    try:
+        dist = metadata.distribution("rosco")
+    except metadata.PackageNotFoundError:
+        raise OrcawindError(f"the 'rosco' package (controller and IEA 15 MW deck) is not installed; {INSTALL_HINT}")
+    return Path(str(dist.locate_file("")))
+
+
+def rosco_deck(name: str) -> Path:
+    """Path of `rosco:NAME`, e.g. IEA-15-240-RWT-UMaineSemi (a folder with NAME.fst) or a file under it."""
+    base = rosco_root() / ROSCO_CASES
+    target = base / name
+    if target.is_dir():
+        target = target / f"{target.name}.fst"
+    if not target.exists():
+        found = sorted(p.name for p in base.iterdir()) if base.is_dir() else []
+        raise OrcawindError(f"rosco:{name}: not found in the rosco wheel; available: {', '.join(found)}")
+    return target
+
+
+def discon_library() -> Path:
+    return rosco_root() / "rosco" / "lib" / "libdiscon.so"
+
+
+def resolve(spec: str, base_dir: Path) -> Path:
+    """A 'rosco:...' reference or a path relative to the case file."""
+    if spec.startswith("rosco:"):
+        return rosco_deck(spec.removeprefix("rosco:"))
+    path = Path(spec)
+    return path if path.is_absolute() else (base_dir / path)

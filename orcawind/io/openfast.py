@@ -1,0 +1,140 @@
+"""Reader of the OpenFAST deck files orcawind uses: .fst, ElastoDyn, AeroDyn, its blade and polars."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import DeckError
+from .turbine_model import Airfoil, BemOptions, TurbineModel
+
+
+class DeckFile:
+    """An OpenFAST 'value key - description' file, looked up by key."""
+
+    def __init__(self, path: Path):
+        self.path = Path(path)
+        try:
+            self.lines = self.path.read_text(errors="replace").splitlines()
+        except OSError as exc:
+            raise DeckError(str(self.path), f"cannot read: {exc.strerror}") from None
+
+    def _find(self, key: str) -> int:
+        for i, line in enumerate(self.lines):
+            tokens = line.split()
+            if len(tokens) >= 2 and tokens[1] == key:
+                return i
+        raise DeckError(str(self.path), f"key '{key}' not found")
+
+    def raw(self, key: str) -> str:
+        return self.lines[self._find(key)].split()[0]
+
+    def number(self, key: str, default: float | None = None) -> float:
+        i = self._find(key)
+        tok = self.lines[i].split()[0].strip('"')
+        if tok.lower() == "default" and default is not None:
+            return default
+        try:
+            return float(tok)
+        except ValueError:
+            raise DeckError(str(self.path), f"{key}: expected a number, got '{tok}'", i + 1) from None
+
+    def flag(self, key: str) -> bool:
+        i = self._find(key)
+        tok = self.lines[i].split()[0].strip('"').lower()
+        if tok in ("true", "t", "1"):
+            return True
+        if tok in ("false", "f", "0"):
+            return False
+        raise DeckError(str(self.path), f"{key}: expected True or False, got '{tok}'", i + 1)
+
+    def string(self, key: str) -> str:
+        line = self.lines[self._find(key)].strip()
+        if line.startswith('"'):
+            return line[1 : line.index('"', 1)]
+        return line.split()[0]
+
+    def file(self, key: str) -> Path:
+        return (self.path.parent / self.string(key)).resolve()
+
+    def rows_after(self, key: str, count: int, columns: int, skip: int = 0) -> np.ndarray:
+        """`count` numeric rows after the line of `key`, skipping `skip` lines and comment lines."""
+        i = self._find(key) + 1 + skip
+        rows = []
+        while len(rows) < count:
+            if i >= len(self.lines):
+                raise DeckError(str(self.path), f"{key}: expected {count} table rows, found {len(rows)}", i)
+            tokens = self.lines[i].split()
+            i += 1
+            if not tokens or tokens[0].startswith("!"):
+                continue
+            try:
+                rows.append([float(t) for t in tokens[:columns]])
+            except ValueError:
+                raise DeckError(str(self.path), f"{key} table: expected {columns} numbers, got '{self.lines[i - 1].strip()}'", i) from None
+            if len(rows[-1]) < columns:
+                raise DeckError(str(self.path), f"{key} table: expected {columns} columns", i)
+        return np.array(rows)
+
+    def quoted_list_after(self, key: str, count: int) -> list[str]:
+        """The key's own value and the next count-1 lines' first tokens (AeroDyn's AFNames)."""
+        i = self._find(key)
+        return [self.lines[i + k].split()[0].strip('"') for k in range(count)]
+
+
+def read_airfoil(path: Path) -> Airfoil:
+    deck = DeckFile(path)
+    n = int(deck.number("NumAlf"))
+    table = deck.rows_after("NumAlf", n, 4)
+    return Airfoil(alpha_deg=table[:, 0], cl=table[:, 1], cd=table[:, 2], cm=table[:, 3])
+
+
+def read_turbine_model(fst_path: Path) -> TurbineModel:
+    """The rotor, nacelle and tower geometry and the aerodynamic data of an OpenFAST deck."""
+    fst = DeckFile(fst_path)
+    ed = DeckFile(fst.file("EDFile"))
+    ad = DeckFile(fst.file("AeroFile"))
+    blade_file = DeckFile(ad.file("ADBlFile(1)"))
+
+    n_nodes = int(blade_file.number("NumBlNds"))
+    blade = blade_file.rows_after("NumBlNds", n_nodes, 7, skip=2)
+    n_af = int(ad.number("NumAFfiles"))
+    airfoils = [read_airfoil(ad.path.parent / name) for name in ad.quoted_list_after("AFNames", n_af)]
+    bad = [int(i) for i in blade[:, 6] if not 1 <= i <= n_af]
+    if bad:
+        raise DeckError(str(blade_file.path), f"BlAFID {bad[0]} outside 1..{n_af} (NumAFfiles in {ad.path.name})")
+
+    air_density = ad.number("AirDens", default=fst.number("AirDens"))
+    kin_visc = ad.number("KinVisc", default=fst.number("KinVisc"))
+    skew_mod = int(ad.number("Skew_Mod"))
+    bem = BemOptions(
+        tip_loss=ad.flag("TipLoss"),
+        hub_loss=ad.flag("HubLoss"),
+        tan_ind=ad.flag("TanInd"),
+        ai_drag=ad.flag("AIDrag"),
+        ti_drag=ad.flag("TIDrag"),
+        skew_model=skew_mod == 1,
+        skew_factor=ad.number("SkewRedistrFactor", default=15.0 * np.pi / 32.0),
+        max_iter=int(ad.number("MaxIter")),
+    )
+    tower_height, tower_base = ed.number("TowerHt"), ed.number("TowerBsHt")
+    return TurbineModel(
+        name=fst.path.stem,
+        num_blades=int(ed.number("NumBl")),
+        tip_radius=ed.number("TipRad"),
+        hub_radius=ed.number("HubRad"),
+        precone_deg=ed.number("PreCone(1)"),
+        shaft_tilt_deg=ed.number("ShftTilt"),
+        overhang=ed.number("OverHang"),
+        twr2shft=ed.number("Twr2Shft"),
+        tower_length=tower_height - tower_base,
+        air_density=air_density,
+        kinematic_viscosity=kin_visc,
+        blade=blade,
+        airfoils=airfoils,
+        bem=bem,
+        tower_base_height=tower_base,
+        rotor_speed_rpm=ed.number("RotSpeed"),
+        blade_pitch_deg=ed.number("BlPitch(1)"),
+    )

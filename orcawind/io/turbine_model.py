@@ -1,0 +1,95 @@
+"""The turbine model libfast reads, and its text form (docs/turbine-model.md)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+FORMAT_VERSION = 1
+
+
+@dataclass
+class BemOptions:
+    """AeroDyn's BEM switches, same meaning as its TipLoss/HubLoss/TanInd/AIDrag/TIDrag/Skew_Mod."""
+
+    tip_loss: bool = True
+    hub_loss: bool = True
+    tan_ind: bool = True
+    ai_drag: bool = True
+    ti_drag: bool = True
+    skew_model: bool = True
+    curvature: bool = True
+    skew_factor: float = 15.0 * np.pi / 32.0
+    tolerance: float = 1e-6
+    max_iter: int = 100
+
+
+@dataclass
+class Airfoil:
+    alpha_deg: np.ndarray
+    cl: np.ndarray
+    cd: np.ndarray
+    cm: np.ndarray
+
+
+@dataclass
+class TurbineModel:
+    """Rotor and nacelle geometry in OpenFAST's conventions (angles in degrees here)."""
+
+    name: str
+    num_blades: int
+    tip_radius: float
+    hub_radius: float
+    precone_deg: float
+    shaft_tilt_deg: float
+    overhang: float
+    twr2shft: float
+    tower_length: float
+    air_density: float
+    kinematic_viscosity: float
+    blade: np.ndarray  # rows: span, curve_ac, sweep_ac, curve_ang_deg, twist_deg, chord, airfoil (1-based)
+    airfoils: list[Airfoil]
+    time_step: float = 0.02
+    bem: BemOptions = field(default_factory=BemOptions)
+    # Not read by libfast's rotor: kept for the host (hub height, initial state).
+    tower_base_height: float = 0.0
+    rotor_speed_rpm: float = 0.0
+    blade_pitch_deg: float = 0.0
+
+    @property
+    def hub_height(self) -> float:
+        """Hub (rotor apex) height above the tower base, for the undeflected turbine."""
+        return self.tower_length + self.twr2shft + self.overhang * np.sin(np.radians(self.shaft_tilt_deg))
+
+    def to_text(self) -> str:
+        out = [f"orcawind-turbine {FORMAT_VERSION}", f"name {self.name.replace(' ', '_') or 'turbine'}"]
+        scalars = {
+            "num_blades": self.num_blades,
+            "tip_radius": self.tip_radius,
+            "hub_radius": self.hub_radius,
+            "precone_deg": self.precone_deg,
+            "shaft_tilt_deg": self.shaft_tilt_deg,
+            "overhang": self.overhang,
+            "twr2shft": self.twr2shft,
+            "tower_length": self.tower_length,
+            "air_density": self.air_density,
+            "kinematic_viscosity": self.kinematic_viscosity,
+            "time_step": self.time_step,
+        }
+        out += [f"{k} {v!r}" for k, v in scalars.items()]  # plain floats and ints
+        b = self.bem
+        for flag in ("tip_loss", "hub_loss", "tan_ind", "ai_drag", "ti_drag", "skew_model", "curvature"):
+            out.append(f"{flag} {int(getattr(b, flag))}")
+        out += [f"skew_factor {b.skew_factor!r}", f"tolerance {b.tolerance!r}", f"max_iter {b.max_iter}"]
+        out.append(f"blade_nodes {len(self.blade)}")
+        out.append("# span curve_ac sweep_ac curve_ang_deg twist_deg chord airfoil")
+        for row in self.blade:
+            out.append(" ".join(repr(float(v)) for v in row[:6]) + f" {int(row[6])}")
+        out.append(f"airfoils {len(self.airfoils)}")
+        for af in self.airfoils:
+            out.append(f"airfoil {len(af.alpha_deg)}")
+            for a, cl, cd, cm in zip(af.alpha_deg, af.cl, af.cd, af.cm):
+                out.append(" ".join(repr(float(v)) for v in (a, cl, cd, cm)))
+        out.append("end")
+        return "\n".join(out) + "\n"

@@ -1,0 +1,115 @@
+"""cffi (ABI mode) binding of libfast: the declarations are read from the installed header."""
+
+from __future__ import annotations
+
+import re
+from functools import cache
+from importlib.resources import files
+from pathlib import Path
+
+import cffi
+import numpy as np
+
+from .errors import LibfastError
+
+KIN_SIZE = 24
+LOADS_SIZE = 6
+
+
+def _lib_dir() -> Path:
+    return Path(str(files("orcawind") / "_lib"))
+
+
+def header_path() -> Path:
+    return _lib_dir() / "include" / "libfast.h"
+
+
+def library_path() -> Path:
+    return _lib_dir() / "libfast.so"
+
+
+@cache
+def _load() -> tuple[cffi.FFI, object]:
+    text = header_path().read_text()
+    block = re.search(r"/\* cffi-begin \*/(.*)/\* cffi-end \*/", text, re.S)
+    if block is None:
+        raise RuntimeError(f"{header_path()}: no cffi-begin/cffi-end block")
+    ffi = cffi.FFI()
+    ffi.cdef(block.group(1))
+    return ffi, ffi.dlopen(str(library_path()))
+
+
+def ffi_lib() -> tuple[cffi.FFI, object]:
+    """The cffi FFI object and the loaded library (for tests of the raw ABI)."""
+    return _load()
+
+
+def version() -> str:
+    ffi, lib = _load()
+    return ffi.string(lib.lf_version(ffi.NULL, ffi.NULL, ffi.NULL)).decode()
+
+
+class Turbine:
+    """One libfast instance with its bound arrays: `kinematics` in, `loads`/`outputs` out."""
+
+    def __init__(self, model_text: str):
+        ffi, lib = self._ffi, self._lib = _load()
+        handle = ffi.new("lf_turbine **")
+        err = ffi.new("char[1024]")
+        data = model_text.encode()
+        status = lib.lf_create(data, len(data), handle, err, len(err))
+        if status != lib.LF_OK:
+            raise LibfastError(status, ffi.string(err).decode())
+        self._h = ffi.gc(handle[0], lib.lf_destroy)
+        self.channels = [
+            ffi.string(lib.lf_output_name(self._h, i)).decode() for i in range(lib.lf_output_count(self._h))
+        ]
+        self.units = [ffi.string(lib.lf_output_unit(self._h, i)).decode() for i in range(len(self.channels))]
+        self.kinematics = np.zeros(KIN_SIZE)
+        self.kinematics[3:12] = np.eye(3).ravel()
+        self.loads = np.zeros(LOADS_SIZE)
+        self.mean_loads = np.zeros(LOADS_SIZE)
+        self.outputs = np.zeros(len(self.channels))
+        self._check(lib.lf_bind_kinematics(self._h, ffi.cast("double *", ffi.from_buffer(self.kinematics))))
+        self._check(lib.lf_bind_loads(self._h, ffi.cast("double *", ffi.from_buffer(self.loads))))
+        self._check(lib.lf_bind_mean_loads(self._h, ffi.cast("double *", ffi.from_buffer(self.mean_loads))))
+        self._check(
+            lib.lf_bind_outputs(
+                self._h, ffi.cast("double *", ffi.from_buffer(self.outputs)), len(self.outputs)
+            )
+        )
+
+    def _check(self, status: int) -> None:
+        if status != 0:
+            raise LibfastError(status, self._ffi.string(self._lib.lf_last_error(self._h)).decode())
+
+    def set_time_step(self, dt: float) -> None:
+        self._check(self._lib.lf_set_time_step(self._h, dt))
+
+    def set_wind_steady(
+        self, speed: float, ref_height: float, shear_exponent: float, direction: float = 0.0, upflow: float = 0.0
+    ) -> None:
+        self._check(self._lib.lf_set_wind_steady(self._h, speed, ref_height, shear_exponent, direction, upflow))
+
+    def set_rotor_speed(self, omega: float) -> None:
+        self._check(self._lib.lf_set_rotor_speed(self._h, omega))
+
+    def set_blade_pitch(self, pitch) -> None:
+        arr = np.ascontiguousarray(pitch, dtype=float)
+        self._check(self._lib.lf_set_blade_pitch(self._h, self._ffi.cast("double *", self._ffi.from_buffer(arr)), len(arr)))
+
+    def set_azimuth(self, azimuth: float) -> None:
+        self._check(self._lib.lf_set_azimuth(self._h, azimuth))
+
+    def start(self, t0: float) -> None:
+        self._check(self._lib.lf_start(self._h, t0))
+
+    def step(self, t_end: float) -> None:
+        self._check(self._lib.lf_step(self._h, t_end))
+
+    @property
+    def time(self) -> float:
+        return self._lib.lf_time(self._h)
+
+    def output(self, name: str) -> float:
+        return float(self.outputs[self.channels.index(name)])
