@@ -112,6 +112,31 @@ ElementSolution finish(const ElementInflow &in, const Polar &polar, double phi, 
     return out;
 }
 
+// Secant iterations from the previous sub-step's inflow angle: two or three
+// residual evaluations when the inflow changes little between sub-steps.
+// Returns false (and the bracketed solve takes over) if they do not settle.
+bool secant_from_guess(const ElementInflow &in, const Polar &polar, const BemSwitches &sw, double guess,
+                       double &phi, Residual &at_phi, int &evaluations) {
+    double x0 = guess, x1 = guess + (guess + 1e-7 < 0.5 * kPi ? 1e-7 : -1e-7);
+    Residual r0 = residual(x0, in, polar, sw), r1 = residual(x1, in, polar, sw);
+    evaluations += 2;
+    for (int i = 0; i < 6; ++i) {
+        const double df = r1.value - r0.value;
+        if (df == 0.0) return false;
+        const double x2 = x1 - r1.value * (x1 - x0) / df;
+        if (!(x2 > kEps && x2 < 0.5 * kPi)) return false;
+        if (std::fabs(x2 - x1) < sw.tolerance) {
+            phi = x1;
+            at_phi = r1;
+            return true;
+        }
+        x0 = x1, r0 = r1;
+        x1 = x2, r1 = residual(x1, in, polar, sw);
+        ++evaluations;
+    }
+    return false;
+}
+
 }  // namespace
 
 ElementSolution solve_element(const ElementInflow &in, const Polar &polar, const BemSwitches &sw,
@@ -120,26 +145,16 @@ ElementSolution solve_element(const ElementInflow &in, const Polar &polar, const
     // element sees the undisturbed relative wind.
     if (!(in.vx > 1e-6 && in.vy > 1e-6)) return finish(in, polar, std::atan2(in.vx, in.vy), 0.0, 0.0);
 
-    auto f = [&](double phi) { return residual(phi, in, polar, sw).value; };
-    double lo = 0, hi = 0, flo = 0, fhi = 0;
-    bool bracketed = false;
     int evaluations = 0;
-    if (have_guess && phi_guess > kEps && phi_guess < 0.5 * kPi) {
-        for (double width : {1e-3, 2e-2}) {
-            lo = std::max(kEps, phi_guess - width);
-            hi = std::min(0.5 * kPi, phi_guess + width);
-            flo = f(lo);
-            fhi = f(hi);
-            evaluations += 2;
-            if ((flo > 0) != (fhi > 0)) {
-                bracketed = true;
-                break;
-            }
-        }
-    }
-    if (!bracketed) {
-        lo = kEps, hi = 0.5 * kPi;
-        flo = f(lo), fhi = f(hi);
+    double phi = 0.0;
+    Residual r{};
+    if (!(have_guess && phi_guess > kEps && phi_guess < 0.5 * kPi &&
+          secant_from_guess(in, polar, sw, phi_guess, phi, r, evaluations))) {
+        // Ning's brackets: the momentum region first, then the propeller
+        // brake, then the region beyond 90 degrees.
+        auto f = [&](double x) { return residual(x, in, polar, sw).value; };
+        double lo = kEps, hi = 0.5 * kPi;
+        double flo = f(lo), fhi = f(hi);
         evaluations += 2;
         if ((flo > 0) == (fhi > 0)) {
             if (f(-0.25 * kPi) < 0 && f(-kEps) > 0) {
@@ -150,12 +165,13 @@ ElementSolution solve_element(const ElementInflow &in, const Polar &polar, const
             flo = f(lo), fhi = f(hi);
             evaluations += 4;
         }
+        int iterations = 0;
+        phi = brent(f, lo, hi, flo, fhi, sw.tolerance, sw.max_iter, iterations);
+        r = residual(phi, in, polar, sw);
+        evaluations += iterations + 1;
     }
-    int iterations = 0;
-    const double phi = brent(f, lo, hi, flo, fhi, sw.tolerance, sw.max_iter, iterations);
-    const Residual r = residual(phi, in, polar, sw);
     ElementSolution out = finish(in, polar, phi, r.a, r.ap);
-    out.iterations = evaluations + iterations + 1;
+    out.iterations = evaluations;
     return out;
 }
 

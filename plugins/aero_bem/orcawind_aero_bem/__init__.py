@@ -1,1 +1,116 @@
-"""placeholder"""
+"""The `bem` turbine backend: one libfast instance per rotor, driven by the body it stands on."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+
+from orcawind.bodies import BodyState, rot_z
+from orcawind.io.data import resolve
+from orcawind.io.openfast import read_turbine_model
+from orcawind.io.turbine_model import TurbineModel
+from orcawind.libfast import Turbine
+from orcawind.plugins import BackendContext, BackendSpec, hookimpl
+from orcawind.schema import Option
+
+SWITCHES = ("tip_loss", "hub_loss", "tan_ind", "ai_drag", "ti_drag", "skew_model", "curvature")
+OPTIONS = {
+    "model": Option("string", "rosco:IEA-15-240-RWT-UMaineSemi",
+                    "OpenFAST deck: `rosco:NAME` (shipped in the rosco wheel) or a .fst path relative to the case"),
+    "position": Option("vector", None, "tower base in the body frame; default (0, 0, TowerBsHt)", "m", length=3),
+    "heading": Option("number", 0.0, "rotation of the turbine about the body's z axis", "deg"),
+    "rotor_speed": Option("number", None, "prescribed rotor speed; default: the deck's RotSpeed", "rpm"),
+    "pitch": Option("number", None, "prescribed collective blade pitch; default: the deck's BlPitch(1)", "deg"),
+    "azimuth": Option("number", 0.0, "initial azimuth of blade 1 (0 = up)", "deg"),
+    "tip_loss": Option("bool", None, "Prandtl tip loss (AeroDyn TipLoss)"),
+    "hub_loss": Option("bool", None, "Prandtl hub loss (AeroDyn HubLoss)"),
+    "tan_ind": Option("bool", None, "tangential induction (AeroDyn TanInd)"),
+    "ai_drag": Option("bool", None, "drag in the axial induction (AeroDyn AIDrag)"),
+    "ti_drag": Option("bool", None, "drag in the tangential induction (AeroDyn TIDrag)"),
+    "skew_model": Option("bool", None, "Pitt/Peters skewed-wake correction (AeroDyn Skew_Mod = 1)"),
+    "curvature": Option("bool", True, "blade prebend and sweep (AeroDyn BlCrvAC, BlSwpAC, BlCrvAng)"),
+}
+
+
+def turbine_model(options: Mapping, case_dir: Path, dt: float) -> TurbineModel:
+    """The libfast model of a turbine table: the deck with the case's switches applied."""
+    model = read_turbine_model(resolve(options["model"], case_dir))
+    for name in SWITCHES:
+        if options.get(name) is not None:
+            setattr(model.bem, name, options[name])
+    model.time_step = dt
+    return model
+
+
+def tower_base(options: Mapping, model: TurbineModel) -> np.ndarray:
+    position = options.get("position")
+    return np.array(position if position is not None else [0.0, 0.0, model.tower_base_height])
+
+
+class BemTurbine:
+    def __init__(self, ctx: BackendContext):
+        case, opts = ctx.case, ctx.options
+        self.body = next(t.body for t in case.turbines if t.name == ctx.name)
+        model = turbine_model(opts, ctx.case_dir, case.dt_turbine)
+        self.position = tower_base(opts, model)
+        self.heading = rot_z(np.radians(opts["heading"]))
+        self.lib = Turbine(model.to_text())
+        wind = case.wind
+        ref = wind.reference_height if wind.reference_height is not None else _first_hub_height(case)
+        self.lib.set_wind_steady(wind.speed, ref, wind.shear_exponent, wind.direction, wind.upflow)
+        rpm = opts["rotor_speed"] if opts["rotor_speed"] is not None else model.rotor_speed_rpm
+        pitch = opts["pitch"] if opts["pitch"] is not None else model.blade_pitch_deg
+        self.lib.set_rotor_speed(rpm * np.pi / 30.0)
+        self.lib.set_blade_pitch([np.radians(pitch)] * model.num_blades)
+        self.lib.set_azimuth(np.radians(opts["azimuth"]))
+        self._base = np.zeros(3)
+        self._ref = np.zeros(3)
+
+    def _send(self, state: BodyState) -> None:
+        p, v, a = state.point(self.position)
+        k = self.lib.kinematics
+        k[0:3] = p
+        k[3:12] = (state.orientation @ self.heading).ravel()
+        k[12:15] = v
+        k[15:18] = state.angular_velocity
+        k[18:21] = a
+        k[21:24] = state.angular_acceleration
+        self._base, self._ref = p, state.position
+
+    def initialize(self, t0: float, bodies: Mapping[str, BodyState]) -> None:
+        self._send(bodies[self.body])
+        self.lib.start(t0)
+
+    def advance(self, t: float, bodies: Mapping[str, BodyState]) -> None:
+        self._send(bodies[self.body])
+        self.lib.step(t)
+
+    def loads(self) -> dict[str, np.ndarray]:
+        f, m = self.lib.loads[:3], self.lib.loads[3:]
+        return {self.body: np.concatenate([f, m + np.cross(self._base - self._ref, f)])}
+
+    def outputs(self) -> dict[str, float]:
+        return dict(zip(self.lib.channels, self.lib.outputs.tolist()))
+
+    def units(self) -> dict[str, str]:
+        return dict(zip(self.lib.channels, self.lib.units))
+
+    def finalize(self) -> None:
+        pass
+
+
+def _first_hub_height(case) -> float:
+    """Hub height above z = 0 of the case's first turbine at rest: the default wind reference height."""
+    first = case.turbines[0]
+    opts = first.backend.options
+    model = read_turbine_model(resolve(opts["model"], case.directory))
+    body = case.body(first.body)
+    return float(body.position[2] + tower_base(opts, model)[2] + model.hub_height)
+
+
+@hookimpl
+def orcawind_backends() -> list[BackendSpec]:
+    return [BackendSpec("bem", "turbine", BemTurbine, OPTIONS,
+                        "Rigid rotor, blade-element momentum (libfast); prescribed rotor speed and pitch")]

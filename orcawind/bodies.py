@@ -1,0 +1,102 @@
+"""Rigid bodies: their 6-DOF state, large rotations, and prescribed motion."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+DOF_NAMES = ("PtfmSurge", "PtfmSway", "PtfmHeave", "PtfmRoll", "PtfmPitch", "PtfmYaw")
+DOF_UNITS = ("m", "m", "m", "deg", "deg", "deg")
+
+
+def rot_x(a: float) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def rot_y(a: float) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def rot_z(a: float) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def euler_to_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """Body-to-global rotation R = Rz(yaw) Ry(pitch) Rx(roll) (roll about x first, in body axes)."""
+    return rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)
+
+
+def matrix_to_euler(r: np.ndarray) -> tuple[float, float, float]:
+    """Inverse of euler_to_matrix for |pitch| < 90 deg."""
+    pitch = -np.arcsin(np.clip(r[2, 0], -1.0, 1.0))
+    roll = np.arctan2(r[2, 1], r[2, 2])
+    yaw = np.arctan2(r[1, 0], r[0, 0])
+    return float(roll), float(pitch), float(yaw)
+
+
+@dataclass
+class BodyState:
+    """Kinematics of a body's reference point, all in the global frame."""
+
+    position: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    orientation: np.ndarray = field(default_factory=lambda: np.eye(3))  # body-to-global
+    velocity: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    angular_velocity: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    acceleration: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    angular_acceleration: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+    def point(self, r_body: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Position, velocity and acceleration of a point fixed in the body (body-frame offset r_body)."""
+        r = self.orientation @ r_body
+        w = self.angular_velocity
+        vel = self.velocity + np.cross(w, r)
+        acc = self.acceleration + np.cross(self.angular_acceleration, r) + np.cross(w, np.cross(w, r))
+        return self.position + r, vel, acc
+
+    def dofs(self, origin: np.ndarray) -> np.ndarray:
+        """OpenFAST platform DOFs: displacement from `origin` (m) and roll, pitch, yaw (rad)."""
+        return np.concatenate([self.position - origin, matrix_to_euler(self.orientation)])
+
+
+@dataclass
+class PrescribedMotion:
+    """Each DOF as offset + amplitude * sin(2 pi t / period + phase); translations in m, angles in rad."""
+
+    origin: np.ndarray
+    offset: np.ndarray
+    amplitude: np.ndarray
+    period: np.ndarray  # s; 0 holds the DOF at its offset
+    phase: np.ndarray
+
+    def _harmonics(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        w = np.divide(2.0 * np.pi, self.period, out=np.zeros(6), where=self.period > 0)
+        arg = w * t + self.phase
+        amp = np.where(self.period > 0, self.amplitude, 0.0)
+        q = self.offset + amp * np.sin(arg)
+        return q, amp * w * np.cos(arg), -amp * w * w * np.sin(arg)
+
+    def state(self, t: float) -> BodyState:
+        q, qd, qdd = self._harmonics(t)
+        roll, pitch, yaw = q[3:]
+        rz, ry = rot_z(yaw), rot_y(pitch)
+        ez = np.array([0.0, 0.0, 1.0])
+        e_pitch = rz @ np.array([0.0, 1.0, 0.0])  # pitch axis after yaw
+        e_roll = rz @ ry @ np.array([1.0, 0.0, 0.0])  # roll axis after yaw and pitch
+        yaw_rate, pitch_rate, roll_rate = qd[5], qd[4], qd[3]
+        omega = yaw_rate * ez + pitch_rate * e_pitch + roll_rate * e_roll
+        # d/dt of the moving axes: e_pitch turns with the yaw rate, e_roll with yaw and pitch rates.
+        d_e_pitch = np.cross(yaw_rate * ez, e_pitch)
+        d_e_roll = np.cross(yaw_rate * ez + pitch_rate * e_pitch, e_roll)
+        alpha = qdd[5] * ez + qdd[4] * e_pitch + pitch_rate * d_e_pitch + qdd[3] * e_roll + roll_rate * d_e_roll
+        return BodyState(
+            position=self.origin + q[:3],
+            orientation=euler_to_matrix(roll, pitch, yaw),
+            velocity=qd[:3].copy(),
+            angular_velocity=omega,
+            acceleration=qdd[:3].copy(),
+            angular_acceleration=alpha,
+        )

@@ -1,0 +1,242 @@
+"""Case files: TOML -> a checked Case, with clear errors naming the file, the key and the value."""
+
+from __future__ import annotations
+
+import copy
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import plugins
+from .bodies import PrescribedMotion
+from .errors import CaseError
+from .schema import REQUIRED, Option, check_table
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+SIMULATION = {
+    "tmax": Option("number", 60.0, "simulated time", "s", positive=True),
+    "dt_global": Option("number", 0.2, "host step: bodies, hydrodynamics and mooring", "s", positive=True),
+    "dt_turbine": Option("number", 0.02, "largest turbine sub-step inside libfast", "s", positive=True),
+}
+WIND = {
+    "kind": Option("string", "steady", "steady uniform or power-law wind (InflowWind WindType 1)", choices=("steady",)),
+    "speed": Option("number", REQUIRED, "horizontal speed at the reference height", "m/s", minimum=0.0),
+    "reference_height": Option("number", None, "height of `speed`; default: the first turbine's hub height", "m", positive=True),
+    "shear_exponent": Option("number", 0.0, "power-law exponent; 0 gives uniform wind", minimum=0.0),
+    "direction": Option("number", 0.0, "propagation direction about z, 0 = towards +x (InflowWind PropagationDir)", "deg"),
+    "upflow": Option("number", 0.0, "upflow angle, positive upwards (InflowWind VFlowAng)", "deg"),
+}
+MOTION = {
+    "offset": Option("vector", [0.0] * 6, "surge, sway, heave (m), roll, pitch, yaw (deg) about the body's position", length=6),
+    "amplitude": Option("vector", [0.0] * 6, "harmonic amplitude per DOF (m, deg)", length=6),
+    "period": Option("vector", [0.0] * 6, "harmonic period per DOF; 0 = no harmonic", "s", minimum=0.0, length=6),
+    "phase": Option("vector", [0.0] * 6, "harmonic phase per DOF", "deg", length=6),
+}
+BODY = {
+    "name": Option("string", doc="name used by turbines, lines and output channels"),
+    "position": Option("vector", [0.0, 0.0, 0.0], "reference point at rest, global frame", "m", length=3),
+}
+TURBINE = {
+    "name": Option("string", doc="name used in output channels"),
+    "body": Option("string", doc="the body the tower stands on"),
+    "backend": Option("string", "bem", "turbine backend (`orcawind plugins` lists them)"),
+}
+OUTPUT = {
+    "file": Option("string", "", "MCAP recording; default `<case name>.mcap` in the working directory"),
+    "channels": Option("strings", [], "channels to record and summarise; empty = all"),
+}
+SECTIONS = ("simulation", "environment", "bodies", "turbines", "output")
+
+
+@dataclass
+class Choice:
+    """A backend chosen for one object, with its checked options."""
+
+    spec: plugins.BackendSpec
+    options: dict[str, Any]
+
+
+@dataclass
+class Wind:
+    speed: float
+    reference_height: float | None
+    shear_exponent: float
+    direction: float  # rad
+    upflow: float  # rad
+
+
+@dataclass
+class Body:
+    name: str
+    position: np.ndarray
+    motion: PrescribedMotion
+    hydro: Choice | None = None
+
+
+@dataclass
+class Turbine:
+    name: str
+    body: str
+    backend: Choice
+
+
+@dataclass
+class Case:
+    path: Path
+    data: dict  # the resolved TOML data (defaults filled in), stored with every recording
+    tmax: float
+    dt_global: float
+    dt_turbine: float
+    wind: Wind
+    bodies: list[Body]
+    turbines: list[Turbine]
+    output_file: str
+    channels: list[str] = field(default_factory=list)
+
+    @property
+    def directory(self) -> Path:
+        return self.path.parent
+
+    def body(self, name: str) -> Body:
+        return next(b for b in self.bodies if b.name == name)
+
+
+def _parse_value(text: str) -> Any:
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def apply_override(data: dict, assignment: str, file: str) -> None:
+    """`section.key=value`; list items by index or by name (`turbines.T1.rotor_speed=7`)."""
+    key, sep, text = assignment.partition("=")
+    if not sep or not key:
+        raise CaseError(file, f"--set {assignment}", "expected section.key=value")
+    parts = key.strip().split(".")
+    node: Any = data
+    for i, part in enumerate(parts[:-1]):
+        where = ".".join(parts[: i + 1])
+        if isinstance(node, list):
+            match = [x for x in node if isinstance(x, dict) and x.get("name") == part]
+            if part.isdigit() and int(part) < len(node):
+                node = node[int(part)]
+            elif match:
+                node = match[0]
+            else:
+                raise CaseError(file, f"--set {key}", f"no item {part!r} in {'.'.join(parts[:i])}")
+        elif isinstance(node, dict):
+            node = node.setdefault(part, {})
+            if not isinstance(node, (dict, list)):
+                raise CaseError(file, f"--set {key}", f"{where} is a value, not a table")
+    if not isinstance(node, dict):
+        raise CaseError(file, f"--set {key}", "expected a table key")
+    value = _parse_value(text.strip())
+    if isinstance(value, (dict, list)) and not isinstance(node.get(parts[-1]), list):
+        raise CaseError(file, f"--set {key}", f"only scalar keys can be set, got {text!r}")
+    node[parts[-1]] = value
+
+
+def _choice(role: str, table: dict, file: str, prefix: str, base: dict, name_key: str = "backend") -> Choice:
+    name = base[name_key]
+    spec = plugins.backend(role, name, file, f"{prefix}.{name_key}")
+    options = check_table(table, spec.options, file, prefix, ignore=tuple(base))
+    return Choice(spec, options)
+
+
+def _motion(data: dict, file: str, prefix: str, origin: np.ndarray) -> PrescribedMotion:
+    m = check_table(data, MOTION, file, prefix)
+    deg = np.array([1.0, 1.0, 1.0, np.pi / 180, np.pi / 180, np.pi / 180])
+    return PrescribedMotion(
+        origin=origin,
+        offset=np.array(m["offset"]) * deg,
+        amplitude=np.array(m["amplitude"]) * deg,
+        period=np.array(m["period"]),
+        phase=np.radians(m["phase"]),
+    )
+
+
+def parse_case(data: dict, path: Path) -> Case:
+    file = str(path)
+    for key in data:
+        if key not in SECTIONS:
+            raise CaseError(file, key, f"unknown section (known: {', '.join(SECTIONS)})")
+    sim = check_table(data.get("simulation", {}), SIMULATION, file, "simulation")
+    if sim["dt_turbine"] > sim["dt_global"]:
+        raise CaseError(file, "simulation.dt_turbine", f"expected <= dt_global ({sim['dt_global']} s), got {sim['dt_turbine']}")
+    env = data.get("environment", {})
+    if not isinstance(env, dict):
+        raise CaseError(file, "environment", f"expected a table, got {env!r}")
+    for key in env:
+        if key != "wind":
+            raise CaseError(file, f"environment.{key}", "unknown key (known keys: wind)")
+    if "wind" not in env:
+        raise CaseError(file, "environment.wind", "missing; expected a table with at least `speed`")
+    w = check_table(env["wind"], WIND, file, "environment.wind")
+    wind = Wind(w["speed"], w["reference_height"], w["shear_exponent"], np.radians(w["direction"]), np.radians(w["upflow"]))
+
+    raw_bodies = data.get("bodies", [])
+    if not isinstance(raw_bodies, list) or not raw_bodies:
+        raise CaseError(file, "bodies", "expected at least one [[bodies]] table")
+    bodies = []
+    for i, raw in enumerate(raw_bodies):
+        prefix = f"bodies[{i}]"
+        if not isinstance(raw, dict):
+            raise CaseError(file, prefix, f"expected a table, got {raw!r}")
+        b = check_table(raw, BODY, file, prefix, ignore=("motion", "hydro"))
+        origin = np.array(b["position"])
+        motion = _motion(raw.get("motion", {}), file, f"{prefix}.motion", origin)
+        hydro = None
+        if "hydro" in raw:
+            h = raw["hydro"]
+            if not isinstance(h, dict) or "backend" not in h:
+                raise CaseError(file, f"{prefix}.hydro", "expected a table with a `backend` key")
+            hydro = _choice("hydro", h, file, f"{prefix}.hydro", {"backend": h["backend"]})
+        bodies.append(Body(b["name"], origin, motion, hydro))
+    names = [b.name for b in bodies]
+    if len(set(names)) != len(names):
+        raise CaseError(file, "bodies", f"body names must be unique, got {names}")
+
+    turbines = []
+    for i, raw in enumerate(data.get("turbines", [])):
+        prefix = f"turbines[{i}]"
+        if not isinstance(raw, dict):
+            raise CaseError(file, prefix, f"expected a table, got {raw!r}")
+        base = {k: raw[k] for k in TURBINE if k in raw}
+        t = check_table(base, TURBINE, file, prefix)
+        if t["body"] not in names:
+            raise CaseError(file, f"{prefix}.body", f"no body named {t['body']!r} (bodies: {', '.join(names)})")
+        turbines.append(Turbine(t["name"], t["body"], _choice("turbine", raw, file, prefix, t)))
+    out = check_table(data.get("output", {}), OUTPUT, file, "output")
+
+    resolved = copy.deepcopy(data)
+    resolved["simulation"] = sim
+    resolved["output"] = out
+    return Case(path, resolved, sim["tmax"], sim["dt_global"], sim["dt_turbine"], wind, bodies, turbines,
+                out["file"], out["channels"])
+
+
+def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> Case:
+    """Read, override and check a case file."""
+    path = Path(path)
+    file = str(path)
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise CaseError(file, "", "no such case file") from None
+    except OSError as exc:
+        raise CaseError(file, "", f"cannot read: {exc.strerror}") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(file, "", f"not valid TOML: {exc}") from None
+    for assignment in overrides:
+        apply_override(data, assignment, file)
+    return parse_case(data, path.resolve())
