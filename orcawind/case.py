@@ -99,6 +99,7 @@ class Case:
     turbines: list[Turbine]
     output_file: str
     channels: list[str] = field(default_factory=list)
+    file: str = ""  # the path as the user gave it, for messages
 
     @property
     def directory(self) -> Path:
@@ -163,8 +164,8 @@ def _motion(data: dict, file: str, prefix: str, origin: np.ndarray) -> Prescribe
     )
 
 
-def parse_case(data: dict, path: Path) -> Case:
-    file = str(path)
+def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
+    file = file or str(path)
     for key in data:
         if key not in SECTIONS:
             raise CaseError(file, key, f"unknown section (known: {', '.join(SECTIONS)})")
@@ -177,9 +178,7 @@ def parse_case(data: dict, path: Path) -> Case:
     for key in env:
         if key != "wind":
             raise CaseError(file, f"environment.{key}", "unknown key (known keys: wind)")
-    if "wind" not in env:
-        raise CaseError(file, "environment.wind", "missing; expected a table with at least `speed`")
-    w = check_table(env["wind"], WIND, file, "environment.wind")
+    w = check_table(env.get("wind", {"speed": 0.0}), WIND, file, "environment.wind")  # no table: still air
     wind = Wind(w["speed"], w["reference_height"], w["shear_exponent"], np.radians(w["direction"]), np.radians(w["upflow"]))
 
     raw_bodies = data.get("bodies", [])
@@ -220,7 +219,7 @@ def parse_case(data: dict, path: Path) -> Case:
     resolved["simulation"] = sim
     resolved["output"] = out
     return Case(path, resolved, sim["tmax"], sim["dt_global"], sim["dt_turbine"], wind, bodies, turbines,
-                out["file"], out["channels"])
+                out["file"], out["channels"], file)
 
 
 def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> Case:
@@ -239,4 +238,4 @@ def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> 
         raise CaseError(file, "", f"not valid TOML: {exc}") from None
     for assignment in overrides:
         apply_override(data, assignment, file)
-    return parse_case(data, path.resolve())
+    return parse_case(data, path.resolve(), file)

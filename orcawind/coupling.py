@@ -34,12 +34,13 @@ class Simulation:
         self.case = case
         self.backends: list[tuple[str, Backend]] = []  # (channel prefix, backend)
         many_turbines, many_bodies = len(case.turbines) > 1, len(case.bodies) > 1
-        for body in case.bodies:
+        file = case.file
+        for i, body in enumerate(case.bodies):
             if body.hydro is not None:
-                ctx = BackendContext(body.name, body.hydro.options, case, case.directory)
+                ctx = BackendContext(body.name, body.hydro.options, case, case.directory, file, f"bodies[{i}].hydro")
                 self.backends.append((f"{body.name}." if many_bodies else "", body.hydro.spec.factory(ctx)))
-        for turbine in case.turbines:
-            ctx = BackendContext(turbine.name, turbine.backend.options, case, case.directory)
+        for i, turbine in enumerate(case.turbines):
+            ctx = BackendContext(turbine.name, turbine.backend.options, case, case.directory, file, f"turbines[{i}]")
             self.backends.append((f"{turbine.name}." if many_turbines else "", turbine.backend.spec.factory(ctx)))
         self._body_prefix = [f"{b.name}." if many_bodies else "" for b in case.bodies]
 
@@ -101,7 +102,7 @@ class Simulation:
             return list(range(len(names)))
         missing = [w for w in wanted if w not in names]
         if missing:
-            raise CaseError(str(self.case.path), "output.channels",
+            raise CaseError(self.case.file, "output.channels",
                             f"unknown channel(s) {missing}; available: {', '.join(names)}")
         return [0] + [names.index(w) for w in wanted if w != "Time"]
 

@@ -54,6 +54,12 @@ class BackendContext:
     options: Mapping[str, Any]
     case: Any  # orcawind.case.Case
     case_dir: Path
+    file: str = ""  # the case file and the table of the options, for error messages
+    prefix: str = ""
+
+    def error(self, key: str, message: str) -> CaseError:
+        """A CaseError naming this backend's table and `key`."""
+        return CaseError(self.file, f"{self.prefix}.{key}", message)
 
 
 @dataclass(frozen=True)

@@ -44,8 +44,10 @@ class Option:
     def check(self, value: Any, file: str, key: str) -> Any:
         """The value converted to its kind, or a CaseError naming the file, key and value."""
 
+        given = value
+
         def bad() -> CaseError:
-            return CaseError(file, key, f"expected {self.expected()}, got {value!r}")
+            return CaseError(file, key, f"expected {self.expected()}, got {given!r}")
 
         number = (int, float)
         if self.kind == "number":
@@ -90,7 +92,7 @@ def check_table(data: Mapping[str, Any], schema: Schema, file: str, prefix: str,
         raise CaseError(file, prefix, f"expected a table, got {data!r}")
     for key in data:
         if key not in schema and key not in ignore:
-            known = ", ".join(sorted(schema))
+            known = ", ".join(sorted(set(schema) | set(ignore)))
             raise CaseError(file, f"{prefix}.{key}" if prefix else key, f"unknown key (known keys: {known})")
     out = {}
     for key, option in schema.items():
@@ -108,6 +110,6 @@ def describe(schema: Schema, prefix: str) -> list[str]:
     """Markdown rows documenting a schema."""
     rows = []
     for key, o in schema.items():
-        default = "required" if o.default is REQUIRED else f"`{o.default!r}`" if o.default is not None else "from the deck"
+        default = "required" if o.default is REQUIRED else f"`{o.default!r}`" if o.default is not None else "see meaning"
         rows.append(f"| `{prefix}{key}` | {o.expected()} | {default} | {o.doc} |")
     return rows

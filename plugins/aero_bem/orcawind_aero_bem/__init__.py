@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from orcawind.bodies import BodyState, rot_z
+from orcawind.errors import OrcawindError
 from orcawind.io.data import resolve
 from orcawind.io.openfast import read_turbine_model
 from orcawind.io.turbine_model import TurbineModel
@@ -34,9 +35,13 @@ OPTIONS = {
 }
 
 
-def turbine_model(options: Mapping, case_dir: Path, dt: float) -> TurbineModel:
+def turbine_model(options: Mapping, case_dir: Path, dt: float, ctx: BackendContext | None = None) -> TurbineModel:
     """The libfast model of a turbine table: the deck with the case's switches applied."""
-    model = read_turbine_model(resolve(options["model"], case_dir))
+    deck = resolve(options["model"], case_dir)
+    if not deck.is_file():
+        message = f"no such OpenFAST deck {str(deck)!r}"
+        raise ctx.error("model", message) if ctx else OrcawindError(message)
+    model = read_turbine_model(deck)
     for name in SWITCHES:
         if options.get(name) is not None:
             setattr(model.bem, name, options[name])
@@ -53,7 +58,7 @@ class BemTurbine:
     def __init__(self, ctx: BackendContext):
         case, opts = ctx.case, ctx.options
         self.body = next(t.body for t in case.turbines if t.name == ctx.name)
-        model = turbine_model(opts, ctx.case_dir, case.dt_turbine)
+        model = turbine_model(opts, ctx.case_dir, case.dt_turbine, ctx)
         self.position = tower_base(opts, model)
         self.heading = rot_z(np.radians(opts["heading"]))
         self.lib = Turbine(model.to_text())

@@ -1,0 +1,166 @@
+"""`orcawind run | validate | stats | plugins | export-turbine | keys`.
+
+User errors print one line and exit with status 2; nothing the user can fix shows a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from . import __version__
+from .case import load_case
+from .coupling import Simulation
+from .errors import OrcawindError
+from .progress import Progress
+from .stats import format_table, statistics
+
+
+def _load(args) -> object:
+    overrides = list(args.set or [])
+    if getattr(args, "tmax", None) is not None:
+        overrides.append(f"simulation.tmax={args.tmax}")
+    return load_case(args.case, overrides)
+
+
+def cmd_run(args) -> int:
+    case = _load(args)
+    out = Path(args.out or case.output_file or f"{case.path.stem}.mcap")
+    sim = Simulation(case)
+    bar = None if args.quiet else Progress(case.tmax, case.path.name)
+    try:
+        results = sim.run(out, bar.update if bar else None)
+    finally:
+        if bar:
+            bar.close()
+    if not args.quiet:
+        print(f"wrote {out} ({len(results['Time'])} samples, {case.tmax:g} s)")
+        shown = {k: v for k, v in results.channels.items() if k != "Time"}
+        print(format_table(statistics(shown), results.units))
+    return 0
+
+
+def cmd_validate(args) -> int:
+    case = _load(args)
+    sim = Simulation(case)  # builds every backend: reads decks, creates libfast instances
+    for _, backend in sim.backends:
+        backend.finalize()
+    print(f"{case.path}: OK ({len(case.bodies)} bodies, {len(case.turbines)} turbines, "
+          f"tmax {case.tmax:g} s, dt_global {case.dt_global:g} s, dt_turbine {case.dt_turbine:g} s)")
+    return 0
+
+
+def cmd_stats(args) -> int:
+    from .io.recording import read_recording
+
+    rec = read_recording(args.file)
+    channels = {k: v for k, v in rec.channels.items() if k != "Time"}
+    if args.channels:
+        missing = [c for c in args.channels if c not in channels]
+        if missing:
+            raise OrcawindError(f"{args.file}: no channel(s) {missing}; recorded: {', '.join(channels)}")
+        channels = {c: channels[c] for c in args.channels}
+    stats = statistics(channels)
+    print(json.dumps(stats, indent=1) if args.json else format_table(stats, rec.units))
+    return 0
+
+
+def cmd_plugins(args) -> int:
+    from .plugins import ROLES, backends, manager
+
+    found = backends()
+    names = [name for name, _ in manager().list_name_plugin()]
+    print(f"plugins loaded: {', '.join(sorted(names))}")
+    for role in ROLES:
+        specs = [s for (r, _), s in sorted(found.items()) if r == role]
+        print(f"\n{role}:")
+        if not specs:
+            print("  (none)")
+        for spec in specs:
+            print(f"  {spec.name}: {spec.doc}")
+            for key, opt in spec.options.items():
+                print(f"      {key}: {opt.expected()} -- {opt.doc}")
+    return 0
+
+
+def cmd_export_turbine(args) -> int:
+    from orcawind_aero_bem import turbine_model
+
+    case = _load(args)
+    turbines = [t for t in case.turbines if args.turbine in (None, t.name)]
+    if not turbines:
+        raise OrcawindError(f"{case.path}: no turbine named {args.turbine!r}")
+    t = turbines[0]
+    model = turbine_model(t.backend.options, case.directory, case.dt_turbine)
+    Path(args.output).write_text(model.to_text())
+    print(f"wrote {args.output} (turbine {t.name}, {len(model.blade)} blade nodes, {len(model.airfoils)} airfoils)")
+    return 0
+
+
+def cmd_keys(args) -> int:
+    from .reference import case_reference
+
+    print(case_reference())
+    return 0
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="orcawind", description="Coupled simulation of floating offshore wind turbines.")
+    p.add_argument("--version", action="version", version=f"orcawind {__version__}")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    def case_args(q):
+        q.add_argument("case", help="TOML case file")
+        q.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE",
+                       help="override a scalar key, e.g. --set environment.wind.speed=8 (repeatable)")
+
+    q = sub.add_parser("run", help="run a case and write an MCAP recording")
+    case_args(q)
+    q.add_argument("--tmax", type=float, help="simulated time (s), overrides simulation.tmax")
+    q.add_argument("--out", help="recording file (default: output.file or <case>.mcap)")
+    q.add_argument("--quiet", action="store_true", help="no progress line and no statistics table")
+    q.set_defaults(func=cmd_run)
+
+    q = sub.add_parser("validate", help="check a case file and build its models without running")
+    case_args(q)
+    q.set_defaults(func=cmd_validate)
+
+    q = sub.add_parser("stats", help="statistics of a recording's channels")
+    q.add_argument("file", help="MCAP recording")
+    q.add_argument("--json", action="store_true", help='print {channel: {"min","max","mean","std"}}')
+    q.add_argument("--channels", nargs="+", help="only these channels")
+    q.set_defaults(func=cmd_stats)
+
+    q = sub.add_parser("plugins", help="list the installed backends and their options")
+    q.set_defaults(func=cmd_plugins)
+
+    q = sub.add_parser("export-turbine", help="write the libfast turbine model of a case's turbine (for C hosts)")
+    case_args(q)
+    q.add_argument("-o", "--output", required=True, help="model file to write")
+    q.add_argument("--turbine", help="turbine name (default: the first)")
+    q.set_defaults(func=cmd_export_turbine)
+
+    q = sub.add_parser("keys", help="print the reference of every case-file key (Markdown)")
+    q.set_defaults(func=cmd_keys)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except OrcawindError as exc:
+        print(f"orcawind: error: {exc}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:  # output piped into `head` and the like
+        sys.stderr.close()
+        return 0
+    except KeyboardInterrupt:
+        print("orcawind: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

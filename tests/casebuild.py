@@ -1,0 +1,41 @@
+"""Case files written by tests."""
+
+from pathlib import Path
+
+import orcawind
+
+
+def write_case(tmp_path: Path, text: str, name: str = "case.toml") -> Path:
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def run_case(tmp_path: Path, text: str, overrides=()):
+    return orcawind.simulate(orcawind.load_case(write_case(tmp_path, text), overrides))
+
+
+def rotor_case(speed: float, motion: str = "", rpm: float = 5.69, pitch: float = 0.1, tmax: float = 60.0,
+               wind_extra: str = "", turbine_extra: str = "") -> str:
+    return f"""
+[simulation]
+tmax = {tmax}
+dt_global = 0.2
+dt_turbine = 0.02
+
+[environment.wind]
+speed = {speed}
+reference_height = 150.0
+{wind_extra}
+
+[[bodies]]
+name = "platform"
+{motion}
+
+[[turbines]]
+name = "T1"
+body = "platform"
+rotor_speed = {rpm}
+pitch = {pitch}
+{turbine_extra}
+"""
