@@ -1,8 +1,8 @@
 """orcawind: floating offshore wind turbines, simulated platform-first.
 
-    case = orcawind.load_case("examples/iea15_fixed_steady/case.toml")
-    results = orcawind.simulate(case)
-    results["RtAeroFxh"]
+case = orcawind.load_case("examples/iea15_fixed_steady/case.toml")
+results = orcawind.simulate(case)
+results["RtAeroFxh"]
 """
 
 __version__ = "0.1.0"

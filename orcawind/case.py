@@ -28,13 +28,19 @@ SIMULATION = {
 WIND = {
     "kind": Option("string", "steady", "steady uniform or power-law wind (InflowWind WindType 1)", choices=("steady",)),
     "speed": Option("number", REQUIRED, "horizontal speed at the reference height", "m/s", minimum=0.0),
-    "reference_height": Option("number", None, "height of `speed`; default: the first turbine's hub height", "m", positive=True),
+    "reference_height": Option(
+        "number", None, "height of `speed`; default: the first turbine's hub height", "m", positive=True
+    ),
     "shear_exponent": Option("number", 0.0, "power-law exponent; 0 gives uniform wind", minimum=0.0),
-    "direction": Option("number", 0.0, "propagation direction about z, 0 = towards +x (InflowWind PropagationDir)", "deg"),
+    "direction": Option(
+        "number", 0.0, "propagation direction about z, 0 = towards +x (InflowWind PropagationDir)", "deg"
+    ),
     "upflow": Option("number", 0.0, "upflow angle, positive upwards (InflowWind VFlowAng)", "deg"),
 }
 MOTION = {
-    "offset": Option("vector", [0.0] * 6, "surge, sway, heave (m), roll, pitch, yaw (deg) about the body's position", length=6),
+    "offset": Option(
+        "vector", [0.0] * 6, "surge, sway, heave (m), roll, pitch, yaw (deg) about the body's position", length=6
+    ),
     "amplitude": Option("vector", [0.0] * 6, "harmonic amplitude per DOF (m, deg)", length=6),
     "period": Option("vector", [0.0] * 6, "harmonic period per DOF; 0 = no harmonic", "s", minimum=0.0, length=6),
     "phase": Option("vector", [0.0] * 6, "harmonic phase per DOF", "deg", length=6),
@@ -171,7 +177,9 @@ def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
             raise CaseError(file, key, f"unknown section (known: {', '.join(SECTIONS)})")
     sim = check_table(data.get("simulation", {}), SIMULATION, file, "simulation")
     if sim["dt_turbine"] > sim["dt_global"]:
-        raise CaseError(file, "simulation.dt_turbine", f"expected <= dt_global ({sim['dt_global']} s), got {sim['dt_turbine']}")
+        raise CaseError(
+            file, "simulation.dt_turbine", f"expected <= dt_global ({sim['dt_global']} s), got {sim['dt_turbine']}"
+        )
     env = data.get("environment", {})
     if not isinstance(env, dict):
         raise CaseError(file, "environment", f"expected a table, got {env!r}")
@@ -179,7 +187,9 @@ def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
         if key != "wind":
             raise CaseError(file, f"environment.{key}", "unknown key (known keys: wind)")
     w = check_table(env.get("wind", {"speed": 0.0}), WIND, file, "environment.wind")  # no table: still air
-    wind = Wind(w["speed"], w["reference_height"], w["shear_exponent"], np.radians(w["direction"]), np.radians(w["upflow"]))
+    wind = Wind(
+        w["speed"], w["reference_height"], w["shear_exponent"], np.radians(w["direction"]), np.radians(w["upflow"])
+    )
 
     raw_bodies = data.get("bodies", [])
     if not isinstance(raw_bodies, list) or not raw_bodies:
@@ -218,8 +228,19 @@ def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
     resolved = copy.deepcopy(data)
     resolved["simulation"] = sim
     resolved["output"] = out
-    return Case(path, resolved, sim["tmax"], sim["dt_global"], sim["dt_turbine"], wind, bodies, turbines,
-                out["file"], out["channels"], file)
+    return Case(
+        path,
+        resolved,
+        sim["tmax"],
+        sim["dt_global"],
+        sim["dt_turbine"],
+        wind,
+        bodies,
+        turbines,
+        out["file"],
+        out["channels"],
+        file,
+    )
 
 
 def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> Case:

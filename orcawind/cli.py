@@ -47,8 +47,10 @@ def cmd_validate(args) -> int:
     sim = Simulation(case)  # builds every backend: reads decks, creates libfast instances
     for _, backend in sim.backends:
         backend.finalize()
-    print(f"{case.path}: OK ({len(case.bodies)} bodies, {len(case.turbines)} turbines, "
-          f"tmax {case.tmax:g} s, dt_global {case.dt_global:g} s, dt_turbine {case.dt_turbine:g} s)")
+    print(
+        f"{case.path}: OK ({len(case.bodies)} bodies, {len(case.turbines)} turbines, "
+        f"tmax {case.tmax:g} s, dt_global {case.dt_global:g} s, dt_turbine {case.dt_turbine:g} s)"
+    )
     return 0
 
 
@@ -113,8 +115,12 @@ def parser() -> argparse.ArgumentParser:
 
     def case_args(q):
         q.add_argument("case", help="TOML case file")
-        q.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE",
-                       help="override a scalar key, e.g. --set environment.wind.speed=8 (repeatable)")
+        q.add_argument(
+            "--set",
+            action="append",
+            metavar="SECTION.KEY=VALUE",
+            help="override a scalar key, e.g. --set environment.wind.speed=8 (repeatable)",
+        )
 
     q = sub.add_parser("run", help="run a case and write an MCAP recording")
     case_args(q)

@@ -102,8 +102,9 @@ class Simulation:
             return list(range(len(names)))
         missing = [w for w in wanted if w not in names]
         if missing:
-            raise CaseError(self.case.file, "output.channels",
-                            f"unknown channel(s) {missing}; available: {', '.join(names)}")
+            raise CaseError(
+                self.case.file, "output.channels", f"unknown channel(s) {missing}; available: {', '.join(names)}"
+            )
         return [0] + [names.index(w) for w in wanted if w != "Time"]
 
 

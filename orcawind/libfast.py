@@ -74,9 +74,7 @@ class Turbine:
         self._check(lib.lf_bind_loads(self._h, ffi.cast("double *", ffi.from_buffer(self.loads))))
         self._check(lib.lf_bind_mean_loads(self._h, ffi.cast("double *", ffi.from_buffer(self.mean_loads))))
         self._check(
-            lib.lf_bind_outputs(
-                self._h, ffi.cast("double *", ffi.from_buffer(self.outputs)), len(self.outputs)
-            )
+            lib.lf_bind_outputs(self._h, ffi.cast("double *", ffi.from_buffer(self.outputs)), len(self.outputs))
         )
 
     def _check(self, status: int) -> None:
@@ -96,7 +94,9 @@ class Turbine:
 
     def set_blade_pitch(self, pitch) -> None:
         arr = np.ascontiguousarray(pitch, dtype=float)
-        self._check(self._lib.lf_set_blade_pitch(self._h, self._ffi.cast("double *", self._ffi.from_buffer(arr)), len(arr)))
+        self._check(
+            self._lib.lf_set_blade_pitch(self._h, self._ffi.cast("double *", self._ffi.from_buffer(arr)), len(arr))
+        )
 
     def set_azimuth(self, azimuth: float) -> None:
         self._check(self._lib.lf_set_azimuth(self._h, azimuth))

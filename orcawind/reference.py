@@ -32,8 +32,19 @@ def case_reference() -> str:
         for (r, name), spec in sorted(found.items()):
             if r != role:
                 continue
-            where = {"turbine": "turbines[].", "hydro": "bodies[].hydro.", "mooring": "mooring.",
-                     "controller": "turbines[].controller."}[role]
-            parts += ["", f"## {role} backend `{name}` (`backend = \"{name}\"`)", "", spec.doc, "", HEAD,
-                      *describe(spec.options, where)]
+            where = {
+                "turbine": "turbines[].",
+                "hydro": "bodies[].hydro.",
+                "mooring": "mooring.",
+                "controller": "turbines[].controller.",
+            }[role]
+            parts += [
+                "",
+                f'## {role} backend `{name}` (`backend = "{name}"`)',
+                "",
+                spec.doc,
+                "",
+                HEAD,
+                *describe(spec.options, where),
+            ]
     return "\n".join(parts) + "\n"

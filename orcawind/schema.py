@@ -110,6 +110,8 @@ def describe(schema: Schema, prefix: str) -> list[str]:
     """Markdown rows documenting a schema."""
     rows = []
     for key, o in schema.items():
-        default = "required" if o.default is REQUIRED else f"`{o.default!r}`" if o.default is not None else "see meaning"
+        default = (
+            "required" if o.default is REQUIRED else f"`{o.default!r}`" if o.default is not None else "see meaning"
+        )
         rows.append(f"| `{prefix}{key}` | {o.expected()} | {default} | {o.doc} |")
     return rows

@@ -23,7 +23,6 @@ def format_table(stats: Mapping[str, Mapping[str, float]], units: Mapping[str, s
     head = f"{'channel':<{width}}  {'unit':<6} {'min':>13} {'max':>13} {'mean':>13} {'std':>13}"
     lines = [head, "-" * len(head)]
     for name, s in stats.items():
-        lines.append(
-            f"{name:<{width}}  {units.get(name, ''):<6} {s['min']:>13.6g} {s['max']:>13.6g} {s['mean']:>13.6g} {s['std']:>13.6g}"
-        )
+        numbers = " ".join(f"{s[k]:>13.6g}" for k in ("min", "max", "mean", "std"))
+        lines.append(f"{name:<{width}}  {units.get(name, ''):<6} {numbers}")
     return "\n".join(lines)

@@ -15,8 +15,15 @@ def run_case(tmp_path: Path, text: str, overrides=()):
     return orcawind.simulate(orcawind.load_case(write_case(tmp_path, text), overrides))
 
 
-def rotor_case(speed: float, motion: str = "", rpm: float = 5.69, pitch: float = 0.1, tmax: float = 60.0,
-               wind_extra: str = "", turbine_extra: str = "") -> str:
+def rotor_case(
+    speed: float,
+    motion: str = "",
+    rpm: float = 5.69,
+    pitch: float = 0.1,
+    tmax: float = 60.0,
+    wind_extra: str = "",
+    turbine_extra: str = "",
+) -> str:
     return f"""
 [simulation]
 tmax = {tmax}

@@ -43,10 +43,21 @@ def ccblade_rotor(model, shear_exponent: float = 0.2):
     afs = [cc.CCAirfoil(a.alpha_deg, [], a.cl, a.cd, a.cm) for a in model.airfoils]
     blade = model.blade
     return cc.CCBlade(
-        blade[:, 0] + model.hub_radius, blade[:, 5], blade[:, 4], [afs[int(i) - 1] for i in blade[:, 6]],
-        model.hub_radius, model.tip_radius, model.num_blades, rho=model.air_density, mu=model.kinematic_viscosity,
-        precone=-model.precone_deg, tilt=-model.shaft_tilt_deg, yaw=0.0, shearExp=shear_exponent,
-        hubHt=model.tower_base_height + model.tower_length + model.twr2shft, nSector=8,
+        blade[:, 0] + model.hub_radius,
+        blade[:, 5],
+        blade[:, 4],
+        [afs[int(i) - 1] for i in blade[:, 6]],
+        model.hub_radius,
+        model.tip_radius,
+        model.num_blades,
+        rho=model.air_density,
+        mu=model.kinematic_viscosity,
+        precone=-model.precone_deg,
+        tilt=-model.shaft_tilt_deg,
+        yaw=0.0,
+        shearExp=shear_exponent,
+        hubHt=model.tower_base_height + model.tower_length + model.twr2shft,
+        nSector=8,
     ), afs
 
 

@@ -59,8 +59,12 @@ def test_null_pointers(abi, text):
     assert "model_text" in ffi.string(err).decode() and handle[0] == ffi.NULL
     assert lib.lf_create(b"x", 1, ffi.NULL, err, len(err)) == lib.LF_ERR_NULL
     assert lib.lf_create_from_file(ffi.NULL, handle, err, len(err)) == lib.LF_ERR_NULL
-    for call in (lambda: lib.lf_step(ffi.NULL, 1.0), lambda: lib.lf_start(ffi.NULL, 0.0),
-                 lambda: lib.lf_set_rotor_speed(ffi.NULL, 1.0), lambda: lib.lf_bind_loads(ffi.NULL, ffi.NULL)):
+    for call in (
+        lambda: lib.lf_step(ffi.NULL, 1.0),
+        lambda: lib.lf_start(ffi.NULL, 0.0),
+        lambda: lib.lf_set_rotor_speed(ffi.NULL, 1.0),
+        lambda: lib.lf_bind_loads(ffi.NULL, ffi.NULL),
+    ):
         assert call() == lib.LF_ERR_NULL
     assert ffi.string(lib.lf_last_error(ffi.NULL)) == b"null lf_turbine handle"
     assert lib.lf_output_count(ffi.NULL) == 0 and lib.lf_output_name(ffi.NULL, 0) == ffi.NULL

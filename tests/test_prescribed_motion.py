@@ -51,8 +51,13 @@ def test_pitched_platform_equals_rotor_in_rotated_wind(tmp_path):
 
 def test_prescribed_motion_kinematics_are_consistent():
     """Angular velocity and acceleration of the Euler-angle motion match finite differences of R."""
-    m = PrescribedMotion(np.zeros(3), np.array([0, 0, 0, 0.1, 0.2, 0.3]), np.array([1, 2, 3, 0.2, 0.3, 0.4]),
-                         np.array([10, 20, 30, 7, 9, 11.0]), np.array([0, 1, 2, 3, 4, 5.0]))
+    m = PrescribedMotion(
+        np.zeros(3),
+        np.array([0, 0, 0, 0.1, 0.2, 0.3]),
+        np.array([1, 2, 3, 0.2, 0.3, 0.4]),
+        np.array([10, 20, 30, 7, 9, 11.0]),
+        np.array([0, 1, 2, 3, 4, 5.0]),
+    )
     h = 1e-5
     for t in (0.0, 3.3, 17.1):
         s0, s1, s2 = m.state(t - h), m.state(t), m.state(t + h)

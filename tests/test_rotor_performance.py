@@ -27,7 +27,12 @@ def read_rosco_table():
                 rows.append([float(x) for x in line.split()])
         return np.array(rows)
 
-    return after("Pitch angle vector")[0], after("TSR vector")[0], after("Power coefficient"), after("Thrust coefficient")
+    return (
+        after("Pitch angle vector")[0],
+        after("TSR vector")[0],
+        after("Power coefficient"),
+        after("Thrust coefficient"),
+    )
 
 
 def ccblade_like(model):

@@ -16,7 +16,9 @@ def rosco_root() -> Path:
     try:
         dist = metadata.distribution("rosco")
     except metadata.PackageNotFoundError:
-        raise OrcawindError(f"the 'rosco' package (controller and IEA 15 MW deck) is not installed; {INSTALL_HINT}")
+        raise OrcawindError(
+            f"the 'rosco' package (controller and IEA 15 MW deck) is not installed; {INSTALL_HINT}"
+        ) from None
     return Path(str(dist.locate_file("")))
 
 

@@ -72,7 +72,9 @@ class DeckFile:
             try:
                 rows.append([float(t) for t in tokens[:columns]])
             except ValueError:
-                raise DeckError(str(self.path), f"{key} table: expected {columns} numbers, got '{self.lines[i - 1].strip()}'", i) from None
+                raise DeckError(
+                    str(self.path), f"{key} table: expected {columns} numbers, got '{self.lines[i - 1].strip()}'", i
+                ) from None
             if len(rows[-1]) < columns:
                 raise DeckError(str(self.path), f"{key} table: expected {columns} columns", i)
         return np.array(rows)

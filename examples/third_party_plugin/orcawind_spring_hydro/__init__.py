@@ -49,8 +49,13 @@ class SpringDamper:
 
 
 OPTIONS = {
-    "stiffness": Option("vector", [0.0] * 6, "diagonal stiffness: N/m for surge, sway, heave; N-m/rad for rotations",
-                        length=6, minimum=0.0),
+    "stiffness": Option(
+        "vector",
+        [0.0] * 6,
+        "diagonal stiffness: N/m for surge, sway, heave; N-m/rad for rotations",
+        length=6,
+        minimum=0.0,
+    ),
     "damping": Option("vector", [0.0] * 6, "diagonal damping: N-s/m, N-m-s/rad", length=6, minimum=0.0),
 }
 

@@ -18,8 +18,11 @@ from orcawind.schema import Option
 
 SWITCHES = ("tip_loss", "hub_loss", "tan_ind", "ai_drag", "ti_drag", "skew_model", "curvature")
 OPTIONS = {
-    "model": Option("string", "rosco:IEA-15-240-RWT-UMaineSemi",
-                    "OpenFAST deck: `rosco:NAME` (shipped in the rosco wheel) or a .fst path relative to the case"),
+    "model": Option(
+        "string",
+        "rosco:IEA-15-240-RWT-UMaineSemi",
+        "OpenFAST deck: `rosco:NAME` (shipped in the rosco wheel) or a .fst path relative to the case",
+    ),
     "position": Option("vector", None, "tower base in the body frame; default (0, 0, TowerBsHt)", "m", length=3),
     "heading": Option("number", 0.0, "rotation of the turbine about the body's z axis", "deg"),
     "rotor_speed": Option("number", None, "prescribed rotor speed; default: the deck's RotSpeed", "rpm"),
@@ -117,5 +120,12 @@ def _first_hub_height(case) -> float:
 
 @hookimpl
 def orcawind_backends() -> list[BackendSpec]:
-    return [BackendSpec("bem", "turbine", BemTurbine, OPTIONS,
-                        "Rigid rotor, blade-element momentum (libfast); prescribed rotor speed and pitch")]
+    return [
+        BackendSpec(
+            "bem",
+            "turbine",
+            BemTurbine,
+            OPTIONS,
+            "Rigid rotor, blade-element momentum (libfast); prescribed rotor speed and pitch",
+        )
+    ]

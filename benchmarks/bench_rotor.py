@@ -1,0 +1,83 @@
+"""BEM rotor evaluations per second for the IEA 15 MW (3 blades x 50 elements) on one core.
+
+Each evaluation is one libfast sub-step: element kinematics, a BEM solve per element, loads
+integrated to the tower base. "warm": time-marching with the previous sub-step's inflow angles
+as starting points (how a simulation runs); "jumping": the blade pitch jumps 3 deg between
+evaluations, so every solve starts far from its answer.
+
+    python benchmarks/bench_rotor.py [--seconds 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import resource
+import time
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # numpy's idle BLAS threads would share the core
+
+import numpy as np  # noqa: E402
+
+from orcawind.io.data import rosco_deck  # noqa: E402
+from orcawind.io.openfast import read_turbine_model  # noqa: E402
+from orcawind.libfast import Turbine  # noqa: E402
+
+
+def turbine(model, dt: float) -> Turbine:
+    t = Turbine(model.to_text())
+    t.kinematics[2] = model.tower_base_height
+    t.set_wind_steady(12.0, 150.0, 0.14)
+    t.set_rotor_speed(7.56 * np.pi / 30)
+    t.set_blade_pitch([np.radians(6.3)] * 3)
+    t.set_time_step(dt)
+    t.start(0.0)
+    return t
+
+
+def warm(model, seconds: float) -> float:
+    """Sub-steps of 0.02 s inside 0.2 s host steps with the platform surging and pitching."""
+    t = turbine(model, 0.02)
+    k = t.kinematics
+    n, start = 0, time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        n += 10
+        tt = 0.02 * n
+        k[0], k[12] = 2.0 * np.sin(0.1 * tt), 0.2 * np.cos(0.1 * tt)
+        pitch = np.radians(3.0) * np.sin(0.2 * tt)
+        c, s = np.cos(pitch), np.sin(pitch)
+        k[3:12] = [c, 0, s, 0, 1, 0, -s, 0, c]
+        t.step(tt)
+    return n / (time.perf_counter() - start), t.output("BEMIter")
+
+
+def jumping(model, seconds: float) -> float:
+    """Re-evaluations at one time with the pitch jumping by 3 deg each time."""
+    t = turbine(model, 0.02)
+    n, start = 0, time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        t.set_blade_pitch([np.radians(6.3 + 3.0 * (n % 2))] * 3)
+        t.step(t.time)
+        n += 1
+    return n / (time.perf_counter() - start), t.output("BEMIter")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seconds", type=float, default=3.0)
+    args = parser.parse_args()
+    model = read_turbine_model(rosco_deck("IEA-15-240-RWT-UMaineSemi"))
+    elements = model.num_blades * len(model.blade)
+    print(f"IEA 15 MW rotor, {elements} elements, {platform.processor() or platform.machine()}")
+    for name, bench in (("warm (time-marching)", warm), ("jumping inputs", jumping)):
+        rate, iters = bench(model, args.seconds)
+        print(
+            f"{name:22s} {rate:10.0f} rotor evaluations/s  ({rate * elements / 1e6:.2f} M element solves/s, "
+            f"{iters:.1f} residual evaluations per element)"
+        )
+    print(f"peak memory {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB (whole process)")
+
+
+if __name__ == "__main__":
+    main()
