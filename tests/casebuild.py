@@ -1,8 +1,22 @@
-"""Case files written by tests."""
+"""Helpers for tests: case files, and the command line run as a user runs it."""
 
+import subprocess
+import sys
+import tempfile
 from pathlib import Path
 
 import orcawind
+
+
+def cli(*args, cwd=None, env=None):
+    """`python -m orcawind ARGS`, from a neutral folder so that the installed package is the one run."""
+    return subprocess.run(
+        [sys.executable, "-m", "orcawind", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd or tempfile.gettempdir(),
+        env=env,
+    )
 
 
 def write_case(tmp_path: Path, text: str, name: str = "case.toml") -> Path:

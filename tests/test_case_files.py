@@ -1,19 +1,12 @@
 """Bad case files: one clear line naming file, key and value, and a non-zero exit."""
 
 import re
-import subprocess
-import sys
 
 import pytest
-from casebuild import rotor_case, write_case
+from casebuild import cli, rotor_case, write_case
 
 import orcawind
 from orcawind.errors import CaseError
-
-
-def cli(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "orcawind", *args], capture_output=True, text=True, cwd=cwd)
-
 
 GOOD = rotor_case(8.0, tmax=1.0)
 

@@ -1,18 +1,12 @@
 """The command line: run writes a recording and prints statistics; stats reads it back."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
-from casebuild import rotor_case, write_case
+from casebuild import cli, rotor_case, write_case
 
 import orcawind
 from orcawind.io.recording import read_recording
-
-
-def cli(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "orcawind", *args], capture_output=True, text=True, cwd=cwd)
 
 
 def test_run_records_and_stats_reads_back(tmp_path):

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from casebuild import cli
 
 from orcawind.io.recording import read_recording
 
@@ -39,8 +40,8 @@ def plugin_env(tmp_path_factory):
     return env
 
 
-def orcawind(env, *args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "orcawind", *args], capture_output=True, text=True, env=env, cwd=cwd)
+def orcawind(env, *args):
+    return cli(*args, env=env)
 
 
 def test_installed_plugin_is_listed(plugin_env):
@@ -70,8 +71,6 @@ def test_unknown_option_of_the_plugin_is_reported(plugin_env, tmp_path):
 
 
 def test_without_the_plugin_the_backend_is_unknown(tmp_path):
-    done = subprocess.run(
-        [sys.executable, "-m", "orcawind", "validate", str(EXAMPLE / "case.toml")], capture_output=True, text=True
-    )
+    done = cli("validate", str(EXAMPLE / "case.toml"))
     assert done.returncode == 2
     assert "bodies[0].hydro.backend: no hydro backend named 'spring-damper'" in done.stderr
