@@ -66,3 +66,50 @@ def test_prescribed_motion_kinematics_are_consistent():
         assert np.allclose((s2.angular_velocity - s0.angular_velocity) / (2 * h), s1.angular_acceleration, atol=1e-6)
         assert np.allclose((s2.position - s0.position) / (2 * h), s1.velocity, atol=1e-6)
         assert np.allclose(s1.orientation.T @ s1.orientation, np.eye(3), atol=1e-12)
+
+
+def test_kinematics_interpolated_across_substeps(iea_model):
+    """libfast's sub-step loads over a 0.2 s step, with only the end kinematics given, average to
+    what a host giving the exact kinematics every 0.02 s gets (pitching 3 deg / 10 s about the base)."""
+    from orcawind.libfast import Turbine
+
+    motion = PrescribedMotion(
+        np.array([0, 0, 15.0]),
+        np.zeros(6),
+        np.radians([0, 0, 0, 0, 3.0, 0]),
+        np.array([0, 0, 0, 0, 10.0, 0]),
+        np.zeros(6),
+    )
+    text = iea_model.to_text()
+
+    def turbine():
+        t = Turbine(text)
+        t.set_wind_steady(10.0, 150.0, 0.14)
+        t.set_rotor_speed(0.7)
+        return t
+
+    def send(t, time):
+        s = motion.state(time)
+        k = t.kinematics
+        k[0:3], k[3:12], k[12:15] = s.position, s.orientation.ravel(), s.velocity
+        k[15:18], k[18:21], k[21:24] = s.angular_velocity, s.acceleration, s.angular_acceleration
+
+    coarse, fine = turbine(), turbine()
+    for t in (coarse, fine):
+        send(t, 0.0)
+        t.start(0.0)
+    worst = lag = 0.0
+    for n in range(1, 51):
+        t_end = 0.2 * n
+        send(coarse, t_end)
+        coarse.step(t_end)
+        mean = np.zeros(6)
+        for k in range(1, 11):
+            send(fine, t_end - 0.2 + 0.02 * k)
+            fine.step(t_end - 0.2 + 0.02 * k)
+            mean += fine.loads / 10
+        worst = max(worst, abs(coarse.mean_loads[0] - mean[0]))
+        lag = max(lag, abs(coarse.loads[0] - mean[0]))
+    # the same state at the step's end, to the BEM tolerance
+    assert np.allclose(coarse.loads[:3], fine.loads[:3], atol=1e-4 * coarse.loads[0])
+    assert worst < 1e-4 * coarse.loads[0] < 0.05 * lag  # interpolation, not a held or lagged motion

@@ -138,8 +138,10 @@ int lf_start(lf_turbine *t, double t0);
  * turbine time step; the sub-step count comes from the time markers, so
  * t_end need not be a multiple of it. The kinematics are interpolated
  * between those of the previous call and those now in the bound array
- * (taken as valid at t_end): linearly for positions, velocities and
- * accelerations, along the relative rotation for the orientation. */
+ * (taken as valid at t_end): positions and velocities on cubic Hermite
+ * curves through the end values and their derivatives (velocities and
+ * accelerations), accelerations linearly, the orientation along the relative
+ * rotation. */
 int lf_step(lf_turbine *t, double t_end);
 
 /* Current time of the instance (s). */

@@ -13,6 +13,8 @@
 #include "rotor.hpp"
 
 #define LF_EXPORT extern "C" __attribute__((visibility("default")))
+#define LF_STRINGIFY_(x) #x
+#define LF_STRINGIFY(x) LF_STRINGIFY_(x)
 
 namespace {
 
@@ -131,7 +133,7 @@ LF_EXPORT const char *lf_version(int *major, int *minor, int *patch) {
     if (major) *major = LF_VERSION_MAJOR;
     if (minor) *minor = LF_VERSION_MINOR;
     if (patch) *patch = LF_VERSION_PATCH;
-    return "0.1.0";
+    return LF_STRINGIFY(LF_VERSION_MAJOR) "." LF_STRINGIFY(LF_VERSION_MINOR) "." LF_STRINGIFY(LF_VERSION_PATCH);
 }
 
 LF_EXPORT int lf_create(const char *model_text, size_t length, lf_turbine **out, char *errbuf, size_t errbuf_size) {
@@ -307,7 +309,7 @@ LF_EXPORT int lf_step(lf_turbine *t, double t_end) {
     } else {
         const double h = span / count;
         for (int i = 1; i <= count; ++i) {
-            const lf::Kinematics k = i == count ? target : lf::interpolate(t->previous, target, double(i) / count);
+            const lf::Kinematics k = i == count ? target : lf::interpolate(t->previous, target, double(i) / count, span);
             t->inputs.azimuth = std::fmod(t->inputs.azimuth + t->inputs.omega * h, 2.0 * 3.14159265358979323846);
             t->rotor.evaluate(k, t->wind, t->inputs, t->step_loads, t->step_channels);
             for (int j = 0; j < LF_LOADS_SIZE; ++j) mean[j] += t->step_loads[j] / count;

@@ -31,15 +31,21 @@ inline Kinematics unpack_kinematics(const double *k) {
     return out;
 }
 
-// s in [0, 1]: linear blend of the vectors, and rotation along the relative
-// rotation from a to b (constant angular rate about a fixed axis).
-inline Kinematics interpolate(const Kinematics &a, const Kinematics &b, double s) {
+// State at a + s (b - a), s in [0, 1], over an interval of `span` seconds:
+// positions and velocities on cubic Hermite curves (through the end values and
+// their derivatives, the velocities and accelerations), accelerations linear,
+// and the orientation along the relative rotation from a to b.
+inline Kinematics interpolate(const Kinematics &a, const Kinematics &b, double s, double span) {
+    const double s2 = s * s, s3 = s2 * s;
+    const double h00 = 2 * s3 - 3 * s2 + 1, h10 = (s3 - 2 * s2 + s) * span;
+    const double h01 = -2 * s3 + 3 * s2, h11 = (s3 - s2) * span;
     Kinematics out;
-    out.position = a.position + s * (b.position - a.position);
+    out.position = h00 * a.position + h10 * a.velocity + h01 * b.position + h11 * b.velocity;
+    out.velocity = h00 * a.velocity + h10 * a.acceleration + h01 * b.velocity + h11 * b.acceleration;
+    out.angular_velocity =
+        h00 * a.angular_velocity + h10 * a.angular_acceleration + h01 * b.angular_velocity + h11 * b.angular_acceleration;
     Eigen::AngleAxisd relative(a.orientation.transpose() * b.orientation);
     out.orientation = a.orientation * Eigen::AngleAxisd(s * relative.angle(), relative.axis()).toRotationMatrix();
-    out.velocity = a.velocity + s * (b.velocity - a.velocity);
-    out.angular_velocity = a.angular_velocity + s * (b.angular_velocity - a.angular_velocity);
     out.acceleration = a.acceleration + s * (b.acceleration - a.acceleration);
     out.angular_acceleration = a.angular_acceleration + s * (b.angular_acceleration - a.angular_acceleration);
     return out;

@@ -133,6 +133,8 @@ void check_model(const TurbineModel &m, int end_line) {
     if (m.airfoils.empty()) bad("no airfoil tables");
     if (m.time_step <= 0) bad("time_step must be > 0");
     if (m.air_density <= 0) bad("air_density must be > 0");
+    if (m.hub_inertia < 0 || m.generator_inertia < 0) bad("inertias must be >= 0");
+    if (m.gearbox_ratio <= 0) bad("gearbox_ratio must be > 0");
     double length = m.tip_radius - m.hub_radius;
     if (std::fabs(m.nodes.front().span) > 1e-6 * length)
         bad("the first blade node must be at the root (span 0)");
@@ -179,6 +181,9 @@ bool parse_model(std::string_view text, TurbineModel &m, std::string &error) {
             {"tower_length", number(m.tower_length)},
             {"air_density", number(m.air_density)},
             {"kinematic_viscosity", number(m.kinematic_viscosity)},
+            {"hub_inertia", number(m.hub_inertia)},
+            {"generator_inertia", number(m.generator_inertia)},
+            {"gearbox_ratio", number(m.gearbox_ratio)},
             {"time_step", number(m.time_step)},
             {"tip_loss", flag(m.bem.tip_loss)},
             {"hub_loss", flag(m.bem.hub_loss)},

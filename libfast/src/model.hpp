@@ -47,6 +47,11 @@ struct TurbineModel {
     double tower_length = 0; // tower base to tower top (m)
     double air_density = 1.225;
     double kinematic_viscosity = 1.464e-5;
+    // Drivetrain (ElastoDyn HubIner, GenIner, GBRatio): read and checked here, used by the
+    // rotor-speed dynamics when the controller drives the rotor.
+    double hub_inertia = 0.0;        // kg m^2 about the shaft
+    double generator_inertia = 0.0;  // kg m^2 about the high-speed shaft
+    double gearbox_ratio = 1.0;
     double time_step = 0.02;
     BemSwitches bem;
     std::vector<BladeNode> nodes;

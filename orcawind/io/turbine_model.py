@@ -50,6 +50,9 @@ class TurbineModel:
     kinematic_viscosity: float
     blade: np.ndarray  # rows: span, curve_ac, sweep_ac, curve_ang_deg, twist_deg, chord, airfoil (1-based)
     airfoils: list[Airfoil]
+    hub_inertia: float = 0.0  # kg m^2 about the shaft (ElastoDyn HubIner)
+    generator_inertia: float = 0.0  # kg m^2 about the high-speed shaft (ElastoDyn GenIner)
+    gearbox_ratio: float = 1.0  # ElastoDyn GBRatio
     time_step: float = 0.02
     bem: BemOptions = field(default_factory=BemOptions)
     # Not read by libfast's rotor: kept for the host (hub height, initial state).
@@ -75,6 +78,9 @@ class TurbineModel:
             "tower_length": self.tower_length,
             "air_density": self.air_density,
             "kinematic_viscosity": self.kinematic_viscosity,
+            "hub_inertia": self.hub_inertia,
+            "generator_inertia": self.generator_inertia,
+            "gearbox_ratio": self.gearbox_ratio,
             "time_step": self.time_step,
         }
         out += [f"{k} {v!r}" for k, v in scalars.items()]  # plain floats and ints
