@@ -1,4 +1,4 @@
-"""`orcawind run | validate | stats | plugins | export-turbine | keys`.
+"""`orcawind run | validate | stats | plot | plugins | export-turbine | keys`.
 
 User errors print one line and exit with status 2; nothing the user can fix shows a traceback.
 """
@@ -66,6 +66,18 @@ def cmd_stats(args) -> int:
         channels = {c: channels[c] for c in args.channels}
     stats = statistics(channels)
     print(json.dumps(stats, indent=1) if args.json else format_table(stats, rec.units))
+    return 0
+
+
+def cmd_plot(args) -> int:
+    from .io.recording import read_recording
+    from .plot import plot_channels
+
+    rec = read_recording(args.file)
+    channels = args.channels or [n for n in rec.names if n != "Time"][:6]
+    out = Path(args.output or Path(args.file).with_suffix(".png").name)
+    plot_channels(rec, channels, out, title=Path(args.file).name)
+    print(f"wrote {out}")
     return 0
 
 
@@ -138,6 +150,12 @@ def parser() -> argparse.ArgumentParser:
     q.add_argument("--json", action="store_true", help='print {channel: {"min","max","mean","std"}}')
     q.add_argument("--channels", nargs="+", help="only these channels")
     q.set_defaults(func=cmd_stats)
+
+    q = sub.add_parser("plot", help="plot channels of a recording over time (PNG)")
+    q.add_argument("file", help="MCAP recording")
+    q.add_argument("channels", nargs="*", help="channels to plot (default: the first six)")
+    q.add_argument("-o", "--output", help="PNG file (default: <recording>.png in the working directory)")
+    q.set_defaults(func=cmd_plot)
 
     q = sub.add_parser("plugins", help="list the installed backends and their options")
     q.set_defaults(func=cmd_plugins)

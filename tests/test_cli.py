@@ -85,3 +85,15 @@ def test_keys_reference_is_current():
 
     doc = Path(__file__).resolve().parents[1] / "docs" / "case-file.md"
     assert doc.read_text() == cli("keys").stdout
+
+
+def test_plot_writes_a_png(tmp_path):
+    path = write_case(tmp_path, rotor_case(8.0, tmax=2.0))
+    out = tmp_path / "run.mcap"
+    assert cli("run", str(path), "--out", str(out), "--quiet").returncode == 0
+    png = tmp_path / "thrust.png"
+    done = cli("plot", str(out), "RtAeroFxh", "RtAeroPwr", "-o", str(png))
+    assert done.returncode == 0, done.stderr
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
+    done = cli("plot", str(out), "RtAeroFx", "-o", str(png))
+    assert done.returncode == 2 and "no channel(s) ['RtAeroFx']" in done.stderr
