@@ -12,7 +12,11 @@ struct Residual {
     double value, a, ap;
 };
 
-double prandtl(double c, double sphi) { return 2.0 / kPi * std::acos(std::exp(-c / std::fabs(sphi))); }
+// Prandtl's loss factor; 1 to double precision once the exponent passes 40.
+double prandtl(double c, double sphi) {
+    const double x = c / std::fabs(sphi);
+    return x > 40.0 ? 1.0 : 2.0 / kPi * std::acos(std::exp(-x));
+}
 
 // Ning's residual at inflow angle phi, with the induction factors it implies.
 Residual residual(double phi, const ElementInflow &in, const Polar &polar, const BemSwitches &sw) {
@@ -96,60 +100,55 @@ double brent(F &&f, double lo, double hi, double flo, double fhi, double tol, in
     return b;
 }
 
-ElementSolution finish(const ElementInflow &in, const Polar &polar, double phi, double a, double ap) {
-    ElementSolution out;
-    out.phi = phi;
-    out.a = a;
-    out.ap = ap;
-    out.alpha = phi - in.theta;
-    const double ux = in.vx * (1.0 - a), uy = in.vy * (1.0 + ap);
-    out.w = std::sqrt(ux * ux + uy * uy);
-    const Coefficients k = polar(out.alpha);
-    const double s = std::sin(phi), c = std::cos(phi);
-    out.cn = k.cl * c + k.cd * s;
-    out.ct = k.cl * s - k.cd * c;
-    out.cm = k.cm;
-    return out;
-}
-
-// Secant iterations from the previous sub-step's inflow angle: two or three
-// residual evaluations when the inflow changes little between sub-steps.
-// Returns false (and the bracketed solve takes over) if they do not settle.
+// Secant iterations from the previous sub-step's inflow angle and residual
+// slope: one or two residual evaluations when the inflow changes little
+// between sub-steps. Returns false (and the bracketed solve takes over) if
+// they leave the momentum region or do not settle.
 bool secant_from_guess(const ElementInflow &in, const Polar &polar, const BemSwitches &sw, double guess,
-                       double &phi, Residual &at_phi, int &evaluations) {
-    double x0 = guess, x1 = guess + (guess + 1e-7 < 0.5 * kPi ? 1e-7 : -1e-7);
-    Residual r0 = residual(x0, in, polar, sw), r1 = residual(x1, in, polar, sw);
-    evaluations += 2;
-    for (int i = 0; i < 6; ++i) {
-        const double df = r1.value - r0.value;
-        if (df == 0.0) return false;
-        const double x2 = x1 - r1.value * (x1 - x0) / df;
-        if (!(x2 > kEps && x2 < 0.5 * kPi)) return false;
-        if (std::fabs(x2 - x1) < sw.tolerance) {
-            phi = x1;
-            at_phi = r1;
+                       double &slope, double &phi, Residual &at_phi, int &evaluations) {
+    double x0 = guess;
+    Residual r0 = residual(x0, in, polar, sw);
+    ++evaluations;
+    double x1 = x0 + (x0 + 1e-7 < 0.5 * kPi ? 1e-7 : -1e-7);
+    if (std::isfinite(slope) && slope != 0.0) {
+        const double step = -r0.value / slope;
+        if (std::fabs(step) < sw.tolerance) {
+            phi = x0, at_phi = r0;
+            return true;
+        }
+        x1 = x0 + step;
+    }
+    for (int i = 0; i < 8; ++i) {
+        if (!(x1 > kEps && x1 < 0.5 * kPi)) return false;
+        const Residual r1 = residual(x1, in, polar, sw);
+        ++evaluations;
+        if (r1.value == r0.value) return false;
+        slope = (r1.value - r0.value) / (x1 - x0);
+        const double step = -r1.value / slope;
+        if (std::fabs(step) < sw.tolerance) {
+            phi = x1, at_phi = r1;
             return true;
         }
         x0 = x1, r0 = r1;
-        x1 = x2, r1 = residual(x1, in, polar, sw);
-        ++evaluations;
+        x1 += step;
     }
     return false;
 }
 
 }  // namespace
 
-ElementSolution solve_element(const ElementInflow &in, const Polar &polar, const BemSwitches &sw,
-                              double phi_guess, bool have_guess) {
+Induction solve_induction(const ElementInflow &in, const Polar &polar, const BemSwitches &sw, double phi_guess,
+                          bool have_guess, double &slope) {
     // No momentum balance without both a through-flow and a rotation: the
     // element sees the undisturbed relative wind.
-    if (!(in.vx > 1e-6 && in.vy > 1e-6)) return finish(in, polar, std::atan2(in.vx, in.vy), 0.0, 0.0);
+    if (!(in.vx > 1e-6 && in.vy > 1e-6)) return {std::atan2(in.vx, in.vy), 0.0, 0.0, 0};
 
     int evaluations = 0;
     double phi = 0.0;
     Residual r{};
     if (!(have_guess && phi_guess > kEps && phi_guess < 0.5 * kPi &&
-          secant_from_guess(in, polar, sw, phi_guess, phi, r, evaluations))) {
+          secant_from_guess(in, polar, sw, phi_guess, slope, phi, r, evaluations))) {
+        slope = 0.0;  // unknown until the next secant step
         // Ning's brackets: the momentum region first, then the propeller
         // brake, then the region beyond 90 degrees.
         auto f = [&](double x) { return residual(x, in, polar, sw).value; };
@@ -170,14 +169,28 @@ ElementSolution solve_element(const ElementInflow &in, const Polar &polar, const
         r = residual(phi, in, polar, sw);
         evaluations += iterations + 1;
     }
-    ElementSolution out = finish(in, polar, phi, r.a, r.ap);
-    out.iterations = evaluations;
+    return {phi, r.a, r.ap, evaluations};
+}
+
+ElementSolution element_solution(const ElementInflow &in, const Polar &polar, const Induction &ind) {
+    ElementSolution out;
+    out.phi = ind.phi;
+    out.a = ind.a;
+    out.ap = ind.ap;
+    out.alpha = ind.phi - in.theta;
+    const double ux = in.vx * (1.0 - ind.a), uy = in.vy * (1.0 + ind.ap);
+    out.w = std::sqrt(ux * ux + uy * uy);
+    const Coefficients k = polar(out.alpha);
+    const double s = std::sin(ind.phi), c = std::cos(ind.phi);
+    out.cn = k.cl * c + k.cd * s;
+    out.ct = k.cl * s - k.cd * c;
+    out.cm = k.cm;
     return out;
 }
 
 ElementSolution solution_for_induction(const ElementInflow &in, const Polar &polar, double a, double ap) {
     const double phi = std::atan2(in.vx * (1.0 - a), in.vy * (1.0 + ap));
-    return finish(in, polar, phi, a, ap);
+    return element_solution(in, polar, {phi, a, ap, 0});
 }
 
 }  // namespace lf

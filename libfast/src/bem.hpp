@@ -19,19 +19,27 @@ struct ElementInflow {
     double hub_const;  // B (r - R_hub) / (2 R_hub), or negative without hub loss
 };
 
-struct ElementSolution {
+struct Induction {
     double phi = 0, a = 0, ap = 0;  // inflow angle (rad), axial and tangential induction
-    double alpha = 0, w = 0;        // angle of attack (rad), relative speed (m/s)
-    double cn = 0, ct = 0, cm = 0;  // normal (+ downwind), tangential (+ with rotation), moment
-    int iterations = 0;
+    int evaluations = 0;            // residual evaluations it took
 };
 
-// Solves for the inflow angle, starting the search around `phi_guess` (the
-// previous sub-step's solution) and widening to Ning's brackets if needed.
-ElementSolution solve_element(const ElementInflow &in, const Polar &polar, const BemSwitches &sw,
-                              double phi_guess, bool have_guess);
+struct ElementSolution {
+    double phi = 0, a = 0, ap = 0;
+    double alpha = 0, w = 0;        // angle of attack (rad), relative speed (m/s)
+    double cn = 0, ct = 0, cm = 0;  // normal (+ downwind), tangential (+ with rotation), moment
+};
 
-// The loads for imposed induction factors (after a skewed-wake correction).
+// Solves for the inflow angle: secant steps from `phi_guess` (the previous
+// sub-step's solution) with `slope` (the residual's slope there, updated in
+// place), and Ning's brackets with Brent's method if those do not settle.
+Induction solve_induction(const ElementInflow &in, const Polar &polar, const BemSwitches &sw, double phi_guess,
+                          bool have_guess, double &slope);
+
+// Section coefficients and relative speed for a solved inflow angle.
+ElementSolution element_solution(const ElementInflow &in, const Polar &polar, const Induction &ind);
+
+// The same for imposed induction factors (after a skewed-wake correction).
 ElementSolution solution_for_induction(const ElementInflow &in, const Polar &polar, double a, double ap);
 
 }  // namespace lf

@@ -116,14 +116,16 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, const Rotor
             const Node &nd = nodes_[j];
             Element &el = elements_[k * n + j];
             const Polar &polar = polars_[nd.polar];
-            el.solution = solve_element(el.inflow, polar, model_.bem, el.phi_guess, have_guess_);
-            el.phi_guess = el.solution.phi;
-            iterations += el.solution.iterations;
+            const Induction ind = solve_induction(el.inflow, polar, model_.bem, el.phi_guess, have_guess_, el.slope);
+            el.phi_guess = ind.phi;
+            iterations += ind.evaluations;
             if (skewed) {  // Pitt/Peters: more induction on the downwind side of the disc
-                const double chi = (0.6 * el.solution.a + 1.0) * skew;
+                const double chi = (0.6 * ind.a + 1.0) * skew;
                 const double factor =
                     1.0 + model_.bem.skew_factor * nd.radius / model_.tip_radius * std::tan(0.5 * chi) * downwind;
-                el.solution = solution_for_induction(el.inflow, polar, el.solution.a * factor, el.solution.ap);
+                el.solution = solution_for_induction(el.inflow, polar, ind.a * factor, ind.ap);
+            } else {
+                el.solution = element_solution(el.inflow, polar, ind);
             }
             const ElementSolution &s = el.solution;
             const double q = 0.5 * rho * s.w * s.w * nd.chord * nd.weight;

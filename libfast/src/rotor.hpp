@@ -80,6 +80,7 @@ class Rotor {
         ElementInflow inflow;
         ElementSolution solution;
         double phi_guess = 0.0;
+        double slope = 0.0;  // of the BEM residual at phi_guess
     };
 
     TurbineModel model_;
