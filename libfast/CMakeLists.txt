@@ -24,11 +24,13 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_library(fast SHARED
   src/api.cpp
   src/bem.cpp
+  src/controller.cpp
   src/model.cpp
   src/polar.cpp
-  src/rotor.cpp)
+  src/rotor.cpp
+  src/turbine.cpp)
 target_include_directories(fast PUBLIC include PRIVATE src)
-target_link_libraries(fast PRIVATE Eigen3::Eigen)
+target_link_libraries(fast PRIVATE Eigen3::Eigen ${CMAKE_DL_LIBS})
 set_target_properties(fast PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_compile_options(fast PRIVATE -Wall -Wextra -Wpedantic)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")

@@ -10,8 +10,10 @@
  *   lf_create / lf_create_from_file   read a turbine model, allocate
  *   lf_set_*                          wind, time step, rotor speed, pitch
  *   lf_bind_*                         hand over caller-owned arrays (once)
+ *   lf_set_controller_*               optional: a controller drives the rotor
  *   lf_start(t0)                      read the kinematics at t0, initial loads
  *   lf_step(t) ... lf_step(t)         sub-step to t, write loads and outputs
+ *   lf_end                            the controller's last call
  *   lf_destroy                        free
  *
  * Frames and units: SI, right-handed global frame with z up (OpenFAST's
@@ -55,7 +57,7 @@ extern "C" {
 
 /* cffi-begin */
 #define LF_VERSION_MAJOR 0
-#define LF_VERSION_MINOR 1
+#define LF_VERSION_MINOR 2
 #define LF_VERSION_PATCH 0
 
 #define LF_KIN_SIZE 24
@@ -71,6 +73,7 @@ extern "C" {
 #define LF_ERR_ARGUMENT 6    /* an argument out of its range */
 #define LF_ERR_NUMERIC 7     /* non-finite input kinematics or results */
 #define LF_ERR_IO 8          /* a file could not be read */
+#define LF_ERR_CONTROLLER 9  /* the controller could not be loaded, or asked to stop */
 
 typedef struct lf_turbine lf_turbine;
 
@@ -105,14 +108,67 @@ int lf_set_wind_steady(lf_turbine *t, double speed, double ref_height,
                        double shear_exponent, double direction,
                        double upflow);
 
-/* Prescribed rotor speed (rad/s, positive clockwise seen from upwind). */
+/* Rotor speed (rad/s, positive clockwise seen from upwind): prescribed for
+ * good without a controller; the initial speed with one. */
 int lf_set_rotor_speed(lf_turbine *t, double omega);
 
-/* Prescribed blade pitch angles (rad), one per blade. */
+/* Blade pitch angles (rad), one per blade: prescribed without a controller,
+ * initial with one. */
 int lf_set_blade_pitch(lf_turbine *t, const double *pitch, int n);
 
 /* Initial rotor azimuth (rad, 0 = blade 1 up). Before lf_start. */
 int lf_set_azimuth(lf_turbine *t, double azimuth);
+
+/* What a controller sees and sets, once per communication interval. The
+ * Bladed adapter maps it onto the avrSWAP records; a callback gets it as is.
+ * Frames: "nacelle" has x along the shaft's horizontal projection (downwind),
+ * z up. The platform block is of the tower base, as OpenFAST's extended
+ * Bladed interface orders it: displacement x, y, z (m) and rotation x, y, z
+ * (rad, from the start), their velocities, their accelerations. */
+typedef struct lf_controller_io {
+    int status;                 /* 0 first call, 1 running, -1 last call */
+    double time;                /* s */
+    double dt;                  /* s, communication interval */
+    double rotor_speed;         /* rad/s */
+    double generator_speed;     /* rad/s, high-speed shaft */
+    double blade_pitch[3];      /* rad, actual */
+    double generator_torque;    /* N m, applied, high-speed shaft */
+    double electrical_power;    /* W */
+    double shaft_power;         /* W, mechanical, at the generator */
+    double hub_wind_speed;      /* m/s, horizontal, at the hub */
+    double yaw_error;           /* rad, wind direction relative to the nacelle */
+    double nacelle_heading;     /* rad, about z */
+    double azimuth;             /* rad, blade 1, 0 = up */
+    double tower_top_acceleration[2];       /* m/s^2, nacelle x (fore-aft) and y */
+    double nacelle_angular_acceleration[3]; /* rad/s^2, nacelle x, y (fore-aft pitch), z */
+    double platform[18];
+    double generator_torque_demand;         /* N m, set by the controller */
+    double pitch_demand[3];                 /* rad, set by the controller */
+    char message[512];                      /* the controller's message */
+} lf_controller_io;
+
+/* A controller as a function: return 0 to go on, < 0 to stop the run (with
+ * io->message), > 0 to go on with io->message as a warning. */
+typedef int (*lf_controller_fn)(void *user, lf_controller_io *io);
+
+/* A controller in a Bladed-style shared library (DISCON), as OpenFAST's
+ * ServoDyn calls it. Each instance loads its own copy of the library, so
+ * controllers that keep global state (ROSCO does) stay apart. infile is
+ * passed as DISCON's accINFILE, outname as avcOUTNAME (the root name of the
+ * controller's own files). dt: communication interval (s), 0 = the turbine
+ * time step. The library is loaded at once; a missing file or a library
+ * without DISCON is reported here. */
+int lf_set_controller_bladed(lf_turbine *t, const char *library, const char *infile, const char *outname,
+                             double dt);
+
+/* A controller as a C function (or a cffi callback); dt as above. */
+int lf_set_controller_callback(lf_turbine *t, lf_controller_fn fn, void *user, double dt);
+
+/* Pitch actuator between the controller's demand and the blade:
+ * kind 0 none (the blade follows the demand), 1 first order (parameter:
+ * time constant, s), 2 second order (natural frequency, rad/s, and damping
+ * ratio); rate_limit (rad/s, 0 = none) applies to kinds 1 and 2. */
+int lf_set_pitch_actuator(lf_turbine *t, int kind, double parameter, double damping, double rate_limit);
 
 /* Caller-owned arrays, bound once; lf_step reads and writes them in place.
  * kinematics: LF_KIN_SIZE doubles (input, valid at the time passed to the
@@ -143,6 +199,10 @@ int lf_start(lf_turbine *t, double t0);
  * accelerations), accelerations linearly, the orientation along the relative
  * rotation. */
 int lf_step(lf_turbine *t, double t_end);
+
+/* End the run: the controller's last call (status -1). lf_step after it
+ * is refused; lf_destroy calls it if it was not called. */
+int lf_end(lf_turbine *t);
 
 /* Current time of the instance (s). */
 double lf_time(const lf_turbine *t);

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "libfast.h"
-#include "rotor.hpp"
+#include "turbine.hpp"
 
 #define LF_EXPORT extern "C" __attribute__((visibility("default")))
 #define LF_STRINGIFY_(x) #x
@@ -20,8 +20,6 @@ namespace {
 
 constexpr double kTimeTolerance = 1e-9;  // s, relative to the step
 
-enum class Phase { configuring, running };
-
 void copy_message(const std::string &msg, char *buf, size_t size) {
     if (!buf || size == 0) return;
     std::snprintf(buf, size, "%s", msg.c_str());
@@ -30,23 +28,13 @@ void copy_message(const std::string &msg, char *buf, size_t size) {
 }  // namespace
 
 struct lf_turbine {
-    explicit lf_turbine(const lf::TurbineModel &m) : model(m), rotor(m), dt(m.time_step) {}
+    explicit lf_turbine(const lf::TurbineModel &m) : turbine(m) {}
 
-    lf::TurbineModel model;
-    lf::Rotor rotor;
-    lf::SteadyWind wind;
-    lf::RotorInputs inputs;
-    double dt;
-    double time = 0.0;
-    Phase phase = Phase::configuring;
-    lf::Kinematics previous;
-
+    lf::Turbine turbine;
     const double *kinematics = nullptr;
     double *loads = nullptr;
     double *outputs = nullptr;
     double *mean_loads = nullptr;
-    double step_loads[LF_LOADS_SIZE] = {0};
-    double step_channels[lf::kChannelCount] = {0};
     std::string error;
 
     int fail(int status, const std::string &message) {
@@ -57,6 +45,7 @@ struct lf_turbine {
         error.clear();
         return LF_OK;
     }
+    int check(int status, const std::string &message) { return status == LF_OK ? ok() : fail(status, message); }
 };
 
 namespace {
@@ -114,9 +103,13 @@ int check_bound(lf_turbine *t, const char *who) {
 }
 
 void publish(lf_turbine *t) {
-    std::memcpy(t->loads, t->step_loads, sizeof t->step_loads);
-    std::memcpy(t->outputs, t->step_channels, sizeof t->step_channels);
+    const lf::Turbine &tb = t->turbine;
+    std::memcpy(t->loads, tb.loads(), LF_LOADS_SIZE * sizeof(double));
+    std::memcpy(t->outputs, tb.channels(), lf::kChannelCount * sizeof(double));
+    if (t->mean_loads) std::memcpy(t->mean_loads, tb.mean_loads(), LF_LOADS_SIZE * sizeof(double));
 }
+
+bool loads_finite(const lf_turbine *t) { return finite(t->turbine.loads(), LF_LOADS_SIZE); }
 
 }  // namespace
 
@@ -172,7 +165,15 @@ LF_EXPORT int lf_create_from_file(const char *path, lf_turbine **out, char *errb
     }
 }
 
-LF_EXPORT void lf_destroy(lf_turbine *t) { delete t; }
+LF_EXPORT void lf_destroy(lf_turbine *t) {
+    if (!t) return;
+    std::string ignored;
+    try {
+        t->turbine.end(ignored);  // the controller's last call, if lf_end was not called
+    } catch (...) {
+    }
+    delete t;
+}
 
 LF_EXPORT const char *lf_last_error(const lf_turbine *t) { return t ? t->error.c_str() : "null lf_turbine handle"; }
 
@@ -180,7 +181,7 @@ LF_EXPORT int lf_set_time_step(lf_turbine *t, double dt) {
     LF_GUARD(t)
     if (!(dt > 0.0) || !std::isfinite(dt))
         return t->fail(LF_ERR_TIME, "lf_set_time_step: expected a positive time step, got " + std::to_string(dt));
-    t->dt = dt;
+    t->turbine.dt = dt;
     return t->ok();
     LF_END(t)
 }
@@ -193,7 +194,7 @@ LF_EXPORT int lf_set_wind_steady(lf_turbine *t, double speed, double ref_height,
     if (speed < 0.0) return t->fail(LF_ERR_ARGUMENT, "lf_set_wind_steady: speed must be >= 0, got " + std::to_string(speed));
     if (shear_exponent != 0.0 && !(ref_height > 0.0))
         return t->fail(LF_ERR_ARGUMENT, "lf_set_wind_steady: ref_height must be > 0 with shear, got " + std::to_string(ref_height));
-    t->wind = {speed, ref_height, shear_exponent, direction, upflow};
+    t->turbine.wind = {speed, ref_height, shear_exponent, direction, upflow};
     return t->ok();
     LF_END(t)
 }
@@ -201,7 +202,7 @@ LF_EXPORT int lf_set_wind_steady(lf_turbine *t, double speed, double ref_height,
 LF_EXPORT int lf_set_rotor_speed(lf_turbine *t, double omega) {
     LF_GUARD(t)
     if (!std::isfinite(omega)) return t->fail(LF_ERR_ARGUMENT, "lf_set_rotor_speed: non-finite rotor speed");
-    t->inputs.omega = omega;
+    t->turbine.inputs.omega = omega;
     return t->ok();
     LF_END(t)
 }
@@ -209,20 +210,21 @@ LF_EXPORT int lf_set_rotor_speed(lf_turbine *t, double omega) {
 LF_EXPORT int lf_set_blade_pitch(lf_turbine *t, const double *pitch, int n) {
     LF_GUARD(t)
     if (!pitch) return t->fail(LF_ERR_NULL, "lf_set_blade_pitch: 'pitch' is a null pointer");
-    if (n != t->model.num_blades)
-        return t->fail(LF_ERR_ARGUMENT, "lf_set_blade_pitch: expected " + std::to_string(t->model.num_blades) +
+    const int blades = t->turbine.model().num_blades;
+    if (n != blades)
+        return t->fail(LF_ERR_ARGUMENT, "lf_set_blade_pitch: expected " + std::to_string(blades) +
                                             " angles, got " + std::to_string(n));
     if (!finite(pitch, n)) return t->fail(LF_ERR_ARGUMENT, "lf_set_blade_pitch: non-finite angle");
-    for (int i = 0; i < n; ++i) t->inputs.pitch[i] = pitch[i];
+    for (int i = 0; i < n; ++i) t->turbine.inputs.pitch[i] = pitch[i];
     return t->ok();
     LF_END(t)
 }
 
 LF_EXPORT int lf_set_azimuth(lf_turbine *t, double azimuth) {
     LF_GUARD(t)
-    if (t->phase != Phase::configuring) return t->fail(LF_ERR_STATE, "lf_set_azimuth: only before lf_start");
+    if (t->turbine.running()) return t->fail(LF_ERR_STATE, "lf_set_azimuth: only before lf_start");
     if (!std::isfinite(azimuth)) return t->fail(LF_ERR_ARGUMENT, "lf_set_azimuth: non-finite azimuth");
-    t->inputs.azimuth = azimuth;
+    t->turbine.inputs.azimuth = azimuth;
     return t->ok();
     LF_END(t)
 }
@@ -272,19 +274,52 @@ LF_EXPORT const char *lf_output_unit(const lf_turbine *t, int i) {
     return t && i >= 0 && i < lf::kChannelCount ? lf::kChannelUnits[i] : nullptr;
 }
 
+LF_EXPORT int lf_set_controller_bladed(lf_turbine *t, const char *library, const char *infile, const char *outname,
+                                       double dt) {
+    LF_GUARD(t)
+    if (!library || !infile || !outname) return t->fail(LF_ERR_NULL, "lf_set_controller_bladed: null argument");
+    if (t->turbine.running()) return t->fail(LF_ERR_STATE, "lf_set_controller_bladed: only before lf_start");
+    if (!(dt >= 0.0)) return t->fail(LF_ERR_TIME, "lf_set_controller_bladed: dt must be >= 0");
+    std::string error;
+    auto controller = lf::load_bladed_controller(library, infile, outname, error);
+    if (!controller) return t->fail(LF_ERR_CONTROLLER, error);
+    t->turbine.set_controller(std::move(controller), dt > 0.0 ? dt : t->turbine.dt);
+    return t->ok();
+    LF_END(t)
+}
+
+LF_EXPORT int lf_set_controller_callback(lf_turbine *t, lf_controller_fn fn, void *user, double dt) {
+    LF_GUARD(t)
+    if (!fn) return t->fail(LF_ERR_NULL, "lf_set_controller_callback: null function");
+    if (t->turbine.running()) return t->fail(LF_ERR_STATE, "lf_set_controller_callback: only before lf_start");
+    if (!(dt >= 0.0)) return t->fail(LF_ERR_TIME, "lf_set_controller_callback: dt must be >= 0");
+    t->turbine.set_controller(lf::callback_controller(fn, user), dt > 0.0 ? dt : t->turbine.dt);
+    return t->ok();
+    LF_END(t)
+}
+
+LF_EXPORT int lf_set_pitch_actuator(lf_turbine *t, int kind, double parameter, double damping, double rate_limit) {
+    LF_GUARD(t)
+    if (kind < 0 || kind > 2) return t->fail(LF_ERR_ARGUMENT, "lf_set_pitch_actuator: kind must be 0, 1 or 2, got " + std::to_string(kind));
+    if (kind > 0 && !(parameter > 0.0))
+        return t->fail(LF_ERR_ARGUMENT, "lf_set_pitch_actuator: the time constant or natural frequency must be > 0");
+    if (kind == 2 && !(damping > 0.0)) return t->fail(LF_ERR_ARGUMENT, "lf_set_pitch_actuator: damping must be > 0");
+    if (!(rate_limit >= 0.0)) return t->fail(LF_ERR_ARGUMENT, "lf_set_pitch_actuator: rate_limit must be >= 0");
+    t->turbine.set_pitch_actuator(kind, parameter, damping, rate_limit);
+    return t->ok();
+    LF_END(t)
+}
+
 LF_EXPORT int lf_start(lf_turbine *t, double t0) {
     LF_GUARD(t)
     if (int s = check_bound(t, "lf_start")) return s;
     if (!std::isfinite(t0)) return t->fail(LF_ERR_TIME, "lf_start: non-finite start time");
     lf::Kinematics k;
     if (int s = read_kinematics(t, k)) return s;
-    t->previous = k;
-    t->time = t0;
-    t->rotor.evaluate(k, t->wind, t->inputs, t->step_loads, t->step_channels);
-    if (!finite(t->step_loads, LF_LOADS_SIZE)) return t->fail(LF_ERR_NUMERIC, "lf_start: the loads are not finite");
+    std::string error;
+    if (int s = t->turbine.start(k, t0, error)) return t->fail(s, error);
+    if (!loads_finite(t)) return t->fail(LF_ERR_NUMERIC, "lf_start: the loads are not finite");
     publish(t);
-    if (t->mean_loads) std::memcpy(t->mean_loads, t->step_loads, sizeof t->step_loads);
-    t->phase = Phase::running;
     return t->ok();
     LF_END(t)
 }
@@ -292,36 +327,27 @@ LF_EXPORT int lf_start(lf_turbine *t, double t0) {
 LF_EXPORT int lf_step(lf_turbine *t, double t_end) {
     LF_GUARD(t)
     if (int s = check_bound(t, "lf_step")) return s;
-    if (t->phase != Phase::running) return t->fail(LF_ERR_STATE, "lf_step: call lf_start first");
+    if (!t->turbine.running()) return t->fail(LF_ERR_STATE, "lf_step: call lf_start first (and not after lf_end)");
     if (!std::isfinite(t_end)) return t->fail(LF_ERR_TIME, "lf_step: non-finite time");
-    const double span = t_end - t->time;
-    if (span < -kTimeTolerance * std::max(1.0, std::fabs(t->time)))
+    const double now = t->turbine.time();
+    if (t_end - now < -kTimeTolerance * std::max(1.0, std::fabs(now)))
         return t->fail(LF_ERR_TIME, "lf_step: time " + std::to_string(t_end) + " s is before the current time " +
-                                        std::to_string(t->time) + " s (steps cannot go backwards)");
+                                        std::to_string(now) + " s (steps cannot go backwards)");
     lf::Kinematics target;
     if (int s = read_kinematics(t, target)) return s;
-
-    const int count = span > kTimeTolerance ? static_cast<int>(std::ceil(span / t->dt - 1e-9)) : 0;
-    double mean[LF_LOADS_SIZE] = {0};
-    if (count == 0) {  // same time, new kinematics: re-evaluate without advancing
-        t->rotor.evaluate(target, t->wind, t->inputs, t->step_loads, t->step_channels);
-        std::memcpy(mean, t->step_loads, sizeof mean);
-    } else {
-        const double h = span / count;
-        for (int i = 1; i <= count; ++i) {
-            const lf::Kinematics k = i == count ? target : lf::interpolate(t->previous, target, double(i) / count, span);
-            t->inputs.azimuth = std::fmod(t->inputs.azimuth + t->inputs.omega * h, 2.0 * 3.14159265358979323846);
-            t->rotor.evaluate(k, t->wind, t->inputs, t->step_loads, t->step_channels);
-            for (int j = 0; j < LF_LOADS_SIZE; ++j) mean[j] += t->step_loads[j] / count;
-        }
-    }
-    if (!finite(t->step_loads, LF_LOADS_SIZE)) return t->fail(LF_ERR_NUMERIC, "lf_step: the loads are not finite");
-    t->previous = target;
-    t->time = t_end;
+    std::string error;
+    if (int s = t->turbine.step(target, std::max(t_end, now), error)) return t->fail(s, error);
+    if (!loads_finite(t)) return t->fail(LF_ERR_NUMERIC, "lf_step: the loads are not finite");
     publish(t);
-    if (t->mean_loads) std::memcpy(t->mean_loads, mean, sizeof mean);
     return t->ok();
     LF_END(t)
 }
 
-LF_EXPORT double lf_time(const lf_turbine *t) { return t ? t->time : std::nan(""); }
+LF_EXPORT int lf_end(lf_turbine *t) {
+    LF_GUARD(t)
+    std::string error;
+    return t->check(t->turbine.end(error), error);
+    LF_END(t)
+}
+
+LF_EXPORT double lf_time(const lf_turbine *t) { return t ? t->turbine.time() : std::nan(""); }

@@ -133,8 +133,12 @@ void check_model(const TurbineModel &m, int end_line) {
     if (m.airfoils.empty()) bad("no airfoil tables");
     if (m.time_step <= 0) bad("time_step must be > 0");
     if (m.air_density <= 0) bad("air_density must be > 0");
-    if (m.hub_inertia < 0 || m.generator_inertia < 0) bad("inertias must be >= 0");
+    if (m.blade_inertia < 0 || m.hub_inertia < 0 || m.generator_inertia < 0) bad("inertias must be >= 0");
     if (m.gearbox_ratio <= 0) bad("gearbox_ratio must be > 0");
+    if (!(m.gearbox_efficiency > 0 && m.gearbox_efficiency <= 1)) bad("gearbox_efficiency must be in (0, 1]");
+    if (!(m.generator_efficiency > 0 && m.generator_efficiency <= 1)) bad("generator_efficiency must be in (0, 1]");
+    if (m.drivetrain_dof && !(m.drivetrain_stiffness > 0))
+        bad("drivetrain_dof needs drivetrain_stiffness > 0");
     double length = m.tip_radius - m.hub_radius;
     if (std::fabs(m.nodes.front().span) > 1e-6 * length)
         bad("the first blade node must be at the root (span 0)");
@@ -181,7 +185,13 @@ bool parse_model(std::string_view text, TurbineModel &m, std::string &error) {
             {"tower_length", number(m.tower_length)},
             {"air_density", number(m.air_density)},
             {"kinematic_viscosity", number(m.kinematic_viscosity)},
+            {"blade_inertia", number(m.blade_inertia)},
             {"hub_inertia", number(m.hub_inertia)},
+            {"gearbox_efficiency", number(m.gearbox_efficiency)},
+            {"generator_efficiency", number(m.generator_efficiency)},
+            {"drivetrain_stiffness", number(m.drivetrain_stiffness)},
+            {"drivetrain_damping", number(m.drivetrain_damping)},
+            {"drivetrain_dof", flag(m.drivetrain_dof)},
             {"generator_inertia", number(m.generator_inertia)},
             {"gearbox_ratio", number(m.gearbox_ratio)},
             {"time_step", number(m.time_step)},

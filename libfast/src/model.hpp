@@ -47,11 +47,17 @@ struct TurbineModel {
     double tower_length = 0; // tower base to tower top (m)
     double air_density = 1.225;
     double kinematic_viscosity = 1.464e-5;
-    // Drivetrain (ElastoDyn HubIner, GenIner, GBRatio): read and checked here, used by the
-    // rotor-speed dynamics when the controller drives the rotor.
+    // Drivetrain, used when a controller drives the rotor (ElastoDyn HubIner, GenIner, GBRatio,
+    // GBoxEff, DTTorSpr, DTTorDmp, DrTrDOF; ServoDyn GenEff).
+    double blade_inertia = 0.0;      // kg m^2, one blade about the shaft
     double hub_inertia = 0.0;        // kg m^2 about the shaft
     double generator_inertia = 0.0;  // kg m^2 about the high-speed shaft
     double gearbox_ratio = 1.0;
+    double gearbox_efficiency = 1.0;
+    double generator_efficiency = 1.0;
+    double drivetrain_stiffness = 0.0;  // N m/rad, low-speed shaft
+    double drivetrain_damping = 0.0;    // N m s/rad
+    bool drivetrain_dof = false;        // torsional flexibility of the shaft
     double time_step = 0.02;
     BemSwitches bem;
     std::vector<BladeNode> nodes;

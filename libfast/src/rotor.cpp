@@ -8,10 +8,11 @@ const char *const kChannelNames[kChannelCount] = {
     "Azimuth",   "RotSpeed",  "BldPitch1", "BldPitch2", "BldPitch3", "Wind1VelX", "Wind1VelY", "Wind1VelZ",
     "RtAeroFxh", "RtAeroFyh", "RtAeroFzh", "RtAeroMxh", "RtAeroMyh", "RtAeroMzh", "RtAeroPwr", "RtAeroCp",
     "RtAeroCt",  "RtAeroCq",  "RtTSR",     "RtVAvgxh",  "RtSkew",    "RtArea",    "AeroFxi",   "AeroFyi",
-    "AeroFzi",   "AeroMxi",   "AeroMyi",   "AeroMzi",   "BEMIter"};
+    "AeroFzi",   "AeroMxi",   "AeroMyi",   "AeroMzi",   "BEMIter",   "GenSpeed",  "GenTq",     "GenPwr"};
 const char *const kChannelUnits[kChannelCount] = {
     "deg", "rpm", "deg", "deg", "deg", "m/s", "m/s", "m/s", "N",   "N",   "N", "N-m", "N-m", "N-m", "W",
-    "-",   "-",   "-",   "-",   "m/s", "deg", "m^2", "N",   "N",   "N",   "N-m", "N-m", "N-m", "-"};
+    "-",   "-",   "-",   "-",   "m/s", "deg", "m^2", "N",   "N",   "N",   "N-m", "N-m", "N-m", "-",
+    "rpm", "kN-m", "kW"};
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;

@@ -45,6 +45,9 @@ enum Channel : int {
     kAeroMyi,
     kAeroMzi,
     kBEMIter,
+    kGenSpeed,
+    kGenTq,
+    kGenPwr,
     kChannelCount
 };
 

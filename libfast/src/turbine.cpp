@@ -1,0 +1,154 @@
+#include "turbine.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace lf {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+Turbine::Turbine(const TurbineModel &model)
+    : dt(model.time_step), model_(model), rotor_(model), drivetrain_(model) {}
+
+void Turbine::set_controller(std::unique_ptr<Controller> controller, double dt_controller) {
+    controller_ = std::move(controller);
+    controller_dt_ = dt_controller;
+}
+
+void Turbine::set_pitch_actuator(int kind, double parameter, double damping, double rate_limit) {
+    for (auto &a : actuators_) a.configure(kind, parameter, damping, rate_limit);
+}
+
+void Turbine::evaluate(const Kinematics &k) {
+    rotor_.evaluate(k, wind, inputs, loads_, channels_);
+    aero_torque_ = channels_[kRtAeroMxh];
+    const double ratio = model_.gearbox_ratio;
+    // Without a controller the generator holds the prescribed speed: it balances the aerodynamic torque.
+    const double torque = controller_ ? generator_torque_ : aero_torque_ * model_.gearbox_efficiency / ratio;
+    const double gen_speed = controller_ ? drivetrain_.generator_speed() : inputs.omega * ratio;
+    channels_[kGenSpeed] = gen_speed * 30.0 / kPi;
+    channels_[kGenTq] = torque * 1e-3;
+    channels_[kGenPwr] = torque * gen_speed * model_.generator_efficiency * 1e-3;
+}
+
+int Turbine::call_controller(int status, const Kinematics &k, std::string &error) {
+    lf_controller_io &io = io_;
+    io.status = status;
+    io.time = time_;
+    io.dt = controller_dt_;
+    io.rotor_speed = drivetrain_.rotor_speed();
+    io.generator_speed = drivetrain_.generator_speed();
+    for (int i = 0; i < 3; ++i) io.blade_pitch[i] = actuators_[i].pitch();
+    io.generator_torque = generator_torque_;
+    io.shaft_power = generator_torque_ * io.generator_speed;
+    io.electrical_power = io.shaft_power * model_.generator_efficiency;
+    const Vec3 x_nacelle = k.orientation.col(0);
+    const double heading = std::atan2(x_nacelle.y(), x_nacelle.x());
+    const double wx = channels_[kWind1VelX], wy = channels_[kWind1VelY];
+    io.hub_wind_speed = std::hypot(wx, wy);
+    io.nacelle_heading = heading;
+    io.yaw_error = std::remainder(std::atan2(wy, wx) - heading, 2.0 * kPi);
+    io.azimuth = drivetrain_.azimuth();
+    const Vec3 top = k.orientation * Vec3(0.0, 0.0, model_.tower_length);
+    const Vec3 w = k.angular_velocity;
+    const Vec3 a_top = k.acceleration + k.angular_acceleration.cross(top) + w.cross(w.cross(top));
+    const Vec3 a_local = k.orientation.transpose() * a_top;
+    io.tower_top_acceleration[0] = a_local.x();
+    io.tower_top_acceleration[1] = a_local.y();
+    const Vec3 alpha_local = k.orientation.transpose() * k.angular_acceleration;
+    for (int i = 0; i < 3; ++i) io.nacelle_angular_acceleration[i] = alpha_local[i];
+    const Eigen::AngleAxisd turn(k.orientation * start_.orientation.transpose());
+    const Vec3 rotation = turn.angle() * turn.axis();
+    for (int i = 0; i < 3; ++i) {
+        io.platform[i] = k.position[i] - start_.position[i];
+        io.platform[3 + i] = rotation[i];
+        io.platform[6 + i] = k.velocity[i];
+        io.platform[9 + i] = w[i];
+        io.platform[12 + i] = k.acceleration[i];
+        io.platform[15 + i] = k.angular_acceleration[i];
+    }
+    const int result = controller_->call(io);
+    if (result < 0) {
+        error = "controller stopped the run at t = " + std::to_string(time_) + " s: " +
+                (io.message[0] ? std::string(io.message) : std::string("(no message)"));
+        return LF_ERR_CONTROLLER;
+    }
+    const double values[4] = {io.generator_torque_demand, io.pitch_demand[0], io.pitch_demand[1], io.pitch_demand[2]};
+    for (double v : values)
+        if (!std::isfinite(v)) {
+            error = "controller returned a non-finite demand at t = " + std::to_string(time_) + " s";
+            return LF_ERR_CONTROLLER;
+        }
+    return LF_OK;
+}
+
+void Turbine::advance(const Kinematics &k, double h) {
+    if (controller_) {
+        for (int i = 0; i < model_.num_blades; ++i) inputs.pitch[i] = actuators_[i].step(h, io_.pitch_demand[i]);
+        generator_torque_ = io_.generator_torque_demand;
+        drivetrain_.step(h, aero_torque_, generator_torque_);
+        inputs.azimuth = drivetrain_.azimuth();
+        inputs.omega = drivetrain_.rotor_speed();
+    } else {
+        inputs.azimuth = std::fmod(inputs.azimuth + inputs.omega * h, 2.0 * kPi);
+    }
+    time_ += h;
+    evaluate(k);
+}
+
+int Turbine::start(const Kinematics &k, double t0, std::string &error) {
+    start_ = previous_ = k;
+    time_ = t0;
+    drivetrain_.reset(inputs.azimuth, inputs.omega);
+    for (int i = 0; i < 3; ++i) actuators_[i].reset(inputs.pitch[i]);
+    generator_torque_ = 0.0;
+    evaluate(k);
+    if (controller_) {
+        io_.pitch_demand[0] = io_.pitch_demand[1] = io_.pitch_demand[2] = inputs.pitch[0];
+        if (int s = call_controller(0, k, error)) return s;
+        generator_torque_ = io_.generator_torque_demand;
+        next_call_ = t0 + controller_dt_;
+        evaluate(k);
+    }
+    std::memcpy(mean_loads_, loads_, sizeof loads_);
+    running_ = true;
+    ended_ = false;
+    return LF_OK;
+}
+
+int Turbine::step(const Kinematics &target, double t_end, std::string &error) {
+    const double span = t_end - time_;
+    const int count = span > 1e-9 ? static_cast<int>(std::ceil(span / dt - 1e-9)) : 0;
+    if (count == 0) {  // same time, new kinematics: re-evaluate without advancing
+        evaluate(target);
+        std::memcpy(mean_loads_, loads_, sizeof loads_);
+    } else {
+        const double h = span / count;
+        double mean[LF_LOADS_SIZE] = {0};
+        for (int i = 1; i <= count; ++i) {
+            if (controller_ && time_ >= next_call_ - 1e-6 * controller_dt_) {
+                const Kinematics now = i == 1 ? previous_ : interpolate(previous_, target, double(i - 1) / count, span);
+                if (int s = call_controller(1, now, error)) return s;
+                next_call_ += controller_dt_;
+            }
+            const Kinematics k = i == count ? target : interpolate(previous_, target, double(i) / count, span);
+            advance(k, h);
+            for (int j = 0; j < LF_LOADS_SIZE; ++j) mean[j] += loads_[j] / count;
+        }
+        time_ = t_end;  // exactly, whatever the rounding of the sub-steps
+        std::memcpy(mean_loads_, mean, sizeof mean);
+    }
+    previous_ = target;
+    return LF_OK;
+}
+
+int Turbine::end(std::string &error) {
+    if (ended_ || !running_) return LF_OK;
+    ended_ = true;
+    running_ = false;
+    if (controller_) return call_controller(-1, previous_, error);
+    return LF_OK;
+}
+
+}  // namespace lf

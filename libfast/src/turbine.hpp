@@ -1,0 +1,64 @@
+// One turbine in time: the rotor, its drivetrain, pitch actuators and
+// controller, sub-stepped between host steps.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+
+#include "actuator.hpp"
+#include "controller.hpp"
+#include "drivetrain.hpp"
+#include "kinematics.hpp"
+#include "libfast.h"
+#include "model.hpp"
+#include "rotor.hpp"
+#include "wind.hpp"
+
+namespace lf {
+
+class Turbine {
+  public:
+    explicit Turbine(const TurbineModel &model);
+
+    // Configuration, before start.
+    SteadyWind wind;
+    RotorInputs inputs;  // rotor speed and pitch: prescribed, or initial with a controller
+    double dt;
+    void set_controller(std::unique_ptr<Controller> controller, double dt);
+    void set_pitch_actuator(int kind, double parameter, double damping, double rate_limit);
+
+    // Each returns an LF_ status; on failure `error` says why.
+    int start(const Kinematics &k, double t0, std::string &error);
+    int step(const Kinematics &target, double t_end, std::string &error);
+    int end(std::string &error);
+
+    double time() const { return time_; }
+    bool running() const { return running_; }
+    const double *loads() const { return loads_; }
+    const double *mean_loads() const { return mean_loads_; }
+    const double *channels() const { return channels_; }
+    const TurbineModel &model() const { return model_; }
+
+  private:
+    void evaluate(const Kinematics &k);
+    void advance(const Kinematics &k, double h);
+    int call_controller(int status, const Kinematics &k, std::string &error);
+
+    TurbineModel model_;
+    Rotor rotor_;
+    Drivetrain drivetrain_;
+    std::array<PitchActuator, 3> actuators_;
+    std::unique_ptr<Controller> controller_;
+    double controller_dt_ = 0.0, next_call_ = 0.0;
+    lf_controller_io io_{};
+    double generator_torque_ = 0.0;  // applied, high-speed shaft
+    double aero_torque_ = 0.0;
+    Kinematics previous_, start_;
+    double time_ = 0.0;
+    bool running_ = false, ended_ = false;
+    double loads_[LF_LOADS_SIZE] = {0}, mean_loads_[LF_LOADS_SIZE] = {0};
+    double channels_[kChannelCount] = {0};
+};
+
+}  // namespace lf
