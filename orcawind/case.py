@@ -13,7 +13,7 @@ import numpy as np
 from . import plugins
 from .bodies import PrescribedMotion
 from .errors import CaseError
-from .schema import REQUIRED, Option, check_table
+from .schema import Option, check_table
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -26,8 +26,17 @@ SIMULATION = {
     "dt_turbine": Option("number", 0.02, "largest turbine sub-step inside libfast", "s", positive=True),
 }
 WIND = {
-    "kind": Option("string", "steady", "steady uniform or power-law wind (InflowWind WindType 1)", choices=("steady",)),
-    "speed": Option("number", REQUIRED, "horizontal speed at the reference height", "m/s", minimum=0.0),
+    "kind": Option(
+        "string",
+        "steady",
+        "`steady` (InflowWind WindType 1) or `uniform`: speed varying in time (WindType 2)",
+        choices=("steady", "uniform"),
+    ),
+    "speed": Option("number", None, "horizontal speed at the reference height (kind steady)", "m/s", minimum=0.0),
+    "times": Option("vector", [], "kind uniform: sample times, increasing", "s"),
+    "speeds": Option(
+        "vector", [], "kind uniform: speed at each time, linear in between, held outside", "m/s", minimum=0.0
+    ),
     "reference_height": Option(
         "number", None, "height of `speed`; default: the first turbine's hub height", "m", positive=True
     ),
@@ -71,6 +80,9 @@ class Choice:
 
 @dataclass
 class Wind:
+    kind: str
+    times: list[float]
+    speeds: list[float]
     speed: float
     reference_height: float | None
     shear_exponent: float
@@ -91,6 +103,7 @@ class Turbine:
     name: str
     body: str
     backend: Choice
+    controller: Choice | None = None  # none: rotor speed and pitch prescribed
 
 
 @dataclass
@@ -187,8 +200,28 @@ def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
         if key != "wind":
             raise CaseError(file, f"environment.{key}", "unknown key (known keys: wind)")
     w = check_table(env.get("wind", {"speed": 0.0}), WIND, file, "environment.wind")  # no table: still air
+    if w["kind"] == "steady" and w["speed"] is None:
+        raise CaseError(file, "environment.wind.speed", "missing; expected a number >= 0 (m/s)")
+    if w["kind"] == "uniform":
+        times, speeds = w["times"], w["speeds"]
+        if not times or len(times) != len(speeds):
+            raise CaseError(
+                file,
+                "environment.wind.times",
+                f"expected as many times as speeds (at least one), got {len(times)} times and {len(speeds)} speeds",
+            )
+        if any(b <= a for a, b in zip(times, times[1:])):
+            raise CaseError(file, "environment.wind.times", f"expected increasing times, got {times}")
+        w["speed"] = speeds[0]
     wind = Wind(
-        w["speed"], w["reference_height"], w["shear_exponent"], np.radians(w["direction"]), np.radians(w["upflow"])
+        w["kind"],
+        w["times"],
+        w["speeds"],
+        w["speed"],
+        w["reference_height"],
+        w["shear_exponent"],
+        np.radians(w["direction"]),
+        np.radians(w["upflow"]),
     )
 
     raw_bodies = data.get("bodies", [])
@@ -220,9 +253,18 @@ def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
             raise CaseError(file, prefix, f"expected a table, got {raw!r}")
         base = {k: raw[k] for k in TURBINE if k in raw}
         t = check_table(base, TURBINE, file, prefix)
+        base = dict(t)
         if t["body"] not in names:
             raise CaseError(file, f"{prefix}.body", f"no body named {t['body']!r} (bodies: {', '.join(names)})")
-        turbines.append(Turbine(t["name"], t["body"], _choice("turbine", raw, file, prefix, t)))
+        controller = None
+        if "controller" in raw:
+            c = raw["controller"]
+            if not isinstance(c, dict) or "backend" not in c:
+                raise CaseError(file, f"{prefix}.controller", "expected a table with a `backend` key")
+            controller = _choice("controller", c, file, f"{prefix}.controller", {"backend": c["backend"]})
+        base["controller"] = None  # handled above, not a turbine-backend option
+        turbine = _choice("turbine", raw, file, prefix, base)
+        turbines.append(Turbine(t["name"], t["body"], turbine, controller))
     out = check_table(data.get("output", {}), OUTPUT, file, "output")
 
     resolved = copy.deepcopy(data)

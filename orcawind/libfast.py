@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from functools import cache
 from importlib.resources import files
 from pathlib import Path
@@ -89,6 +90,27 @@ class Turbine:
     ) -> None:
         self._check(self._lib.lf_set_wind_steady(self._h, speed, ref_height, shear_exponent, direction, upflow))
 
+    def set_wind_uniform(
+        self, times, speeds, ref_height: float, shear_exponent: float, direction: float = 0.0, upflow: float = 0.0
+    ) -> None:
+        t = np.ascontiguousarray(times, dtype=float)
+        v = np.ascontiguousarray(speeds, dtype=float)
+        if t.shape != v.shape:
+            raise ValueError("times and speeds differ in length")
+        ffi = self._ffi
+        self._check(
+            self._lib.lf_set_wind_uniform(
+                self._h,
+                len(t),
+                ffi.cast("double *", ffi.from_buffer(t)),
+                ffi.cast("double *", ffi.from_buffer(v)),
+                ref_height,
+                shear_exponent,
+                direction,
+                upflow,
+            )
+        )
+
     def set_rotor_speed(self, omega: float) -> None:
         self._check(self._lib.lf_set_rotor_speed(self._h, omega))
 
@@ -101,11 +123,51 @@ class Turbine:
     def set_azimuth(self, azimuth: float) -> None:
         self._check(self._lib.lf_set_azimuth(self._h, azimuth))
 
+    def set_controller_bladed(self, library: str, infile: str, outname: str, dt: float = 0.0) -> None:
+        self._check(
+            self._lib.lf_set_controller_bladed(
+                self._h, str(library).encode(), str(infile).encode(), str(outname).encode(), dt
+            )
+        )
+
+    def set_controller(self, control: Callable[[object], int], dt: float = 0.0) -> None:
+        """A Python controller: `control(io)` reads the sensors of the `lf_controller_io` record and sets
+        `io.generator_torque_demand` and `io.pitch_demand`; it returns 0 (or raises to stop the run)."""
+        ffi = self._ffi
+
+        def trampoline(_user, io):
+            try:
+                return int(control(io) or 0)
+            except Exception as exc:  # carried out of C and raised again by step()
+                self._callback_error = exc
+                message = f"{type(exc).__name__}: {exc}".encode()[: ffi.sizeof(io.message) - 1]
+                ffi.memmove(io.message, message + b"\0", len(message) + 1)
+                return -1
+
+        self._callback = ffi.callback("int(void *, lf_controller_io *)", trampoline)
+        self._callback_error = None
+        self._check(self._lib.lf_set_controller_callback(self._h, self._callback, ffi.NULL, dt))
+
+    def set_pitch_actuator(
+        self, kind: int, parameter: float = 0.0, damping: float = 0.0, rate_limit: float = 0.0
+    ) -> None:
+        self._check(self._lib.lf_set_pitch_actuator(self._h, kind, parameter, damping, rate_limit))
+
     def start(self, t0: float) -> None:
-        self._check(self._lib.lf_start(self._h, t0))
+        self._run(self._lib.lf_start(self._h, t0))
 
     def step(self, t_end: float) -> None:
-        self._check(self._lib.lf_step(self._h, t_end))
+        self._run(self._lib.lf_step(self._h, t_end))
+
+    def end(self) -> None:
+        self._run(self._lib.lf_end(self._h))
+
+    def _run(self, status: int) -> None:
+        error = getattr(self, "_callback_error", None)
+        if status != 0 and error is not None:
+            self._callback_error = None
+            raise error
+        self._check(status)
 
     @property
     def time(self) -> float:

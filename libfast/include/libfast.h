@@ -108,6 +108,12 @@ int lf_set_wind_steady(lf_turbine *t, double speed, double ref_height,
                        double shear_exponent, double direction,
                        double upflow);
 
+/* Uniform wind varying in time, as InflowWind's WindType 2 (speed column):
+ * the speed at ref_height interpolated linearly between the n samples
+ * (times increasing) and held outside them; the rest as lf_set_wind_steady. */
+int lf_set_wind_uniform(lf_turbine *t, int n, const double *times, const double *speeds, double ref_height,
+                        double shear_exponent, double direction, double upflow);
+
 /* Rotor speed (rad/s, positive clockwise seen from upwind): prescribed for
  * good without a controller; the initial speed with one. */
 int lf_set_rotor_speed(lf_turbine *t, double omega);

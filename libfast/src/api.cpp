@@ -194,7 +194,26 @@ LF_EXPORT int lf_set_wind_steady(lf_turbine *t, double speed, double ref_height,
     if (speed < 0.0) return t->fail(LF_ERR_ARGUMENT, "lf_set_wind_steady: speed must be >= 0, got " + std::to_string(speed));
     if (shear_exponent != 0.0 && !(ref_height > 0.0))
         return t->fail(LF_ERR_ARGUMENT, "lf_set_wind_steady: ref_height must be > 0 with shear, got " + std::to_string(ref_height));
-    t->turbine.wind = {speed, ref_height, shear_exponent, direction, upflow};
+    t->turbine.wind = {speed, ref_height, shear_exponent, direction, upflow, {}, {}};
+    return t->ok();
+    LF_END(t)
+}
+
+LF_EXPORT int lf_set_wind_uniform(lf_turbine *t, int n, const double *times, const double *speeds,
+                                  double ref_height, double shear_exponent, double direction, double upflow) {
+    LF_GUARD(t)
+    if (!times || !speeds) return t->fail(LF_ERR_NULL, "lf_set_wind_uniform: null array");
+    if (n < 1) return t->fail(LF_ERR_ARGUMENT, "lf_set_wind_uniform: expected at least one sample, got " + std::to_string(n));
+    if (!finite(times, n) || !finite(speeds, n)) return t->fail(LF_ERR_ARGUMENT, "lf_set_wind_uniform: non-finite sample");
+    for (int i = 0; i < n; ++i) {
+        if (speeds[i] < 0.0)
+            return t->fail(LF_ERR_ARGUMENT, "lf_set_wind_uniform: speed " + std::to_string(i) + " is negative");
+        if (i > 0 && !(times[i] > times[i - 1]))
+            return t->fail(LF_ERR_ARGUMENT, "lf_set_wind_uniform: times must increase (sample " + std::to_string(i) + ")");
+    }
+    if (int s = lf_set_wind_steady(t, speeds[0], ref_height, shear_exponent, direction, upflow)) return s;
+    t->turbine.wind.times.assign(times, times + n);
+    t->turbine.wind.speeds.assign(speeds, speeds + n);
     return t->ok();
     LF_END(t)
 }

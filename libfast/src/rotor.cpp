@@ -59,8 +59,9 @@ Rotor::Rotor(const TurbineModel &model) : model_(model) {
     }
 }
 
-void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, const RotorInputs &in, double *loads,
-                     double *ch) {
+void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time, const RotorInputs &in,
+                     double *loads, double *ch) {
+    const double reference_speed = wind.speed_at(time);
     const Mat3 &rot = base.orientation;
     const Vec3 xs = rot * shaft_axis_;
     const Vec3 ys = rot * Vec3(0.0, 1.0, 0.0);
@@ -88,7 +89,7 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, const Rotor
                 base.velocity + base.angular_velocity.cross(el.position - base.position) + spin.cross(arm);
             el.normal = nd.cos_k * en0 - nd.sin_k * ez0;
             el.tangential = et;
-            const Vec3 v_rel = wind.at(el.position) - v_struct;
+            const Vec3 v_rel = wind.at(el.position, reference_speed) - v_struct;
             v_sum += v_rel;
             el.inflow.vx = v_rel.dot(el.normal);
             el.inflow.vy = -v_rel.dot(et);
@@ -144,7 +145,7 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, const Rotor
     const Vec3 m_hub = moment - (hub - base.position).cross(force);
     const Vec3 zh = std::cos(in.azimuth) * zs - std::sin(in.azimuth) * ys;
     const Vec3 yh = zh.cross(xs);
-    const Vec3 wind_hub = wind.at(hub);
+    const Vec3 wind_hub = wind.at(hub, reference_speed);
     const double area = kPi * swept_radius_ * swept_radius_;
     const double qa = 0.5 * rho * area * v_axial * v_axial;
     const double power = m_hub.dot(xs) * in.omega;

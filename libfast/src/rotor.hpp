@@ -67,8 +67,8 @@ class Rotor {
 
     // Evaluates the loads; `loads` gets force and moment about the tower base
     // (global frame), `channels` every output channel.
-    void evaluate(const Kinematics &base, const SteadyWind &wind, const RotorInputs &in, double *loads,
-                  double *channels);
+    void evaluate(const Kinematics &base, const SteadyWind &wind, double time, const RotorInputs &in,
+                  double *loads, double *channels);
 
   private:
     struct Node {  // constant, per blade node

@@ -21,7 +21,7 @@ void Turbine::set_pitch_actuator(int kind, double parameter, double damping, dou
 }
 
 void Turbine::evaluate(const Kinematics &k) {
-    rotor_.evaluate(k, wind, inputs, loads_, channels_);
+    rotor_.evaluate(k, wind, time_, inputs, loads_, channels_);
     aero_torque_ = channels_[kRtAeroMxh];
     const double ratio = model_.gearbox_ratio;
     // Without a controller the generator holds the prescribed speed: it balances the aerodynamic torque.

@@ -92,6 +92,19 @@ def read_airfoil(path: Path) -> Airfoil:
     return Airfoil(alpha_deg=table[:, 0], cl=table[:, 1], cd=table[:, 2], cm=table[:, 3])
 
 
+def blade_inertia(ed: DeckFile, tip_radius: float, hub_radius: float, precone_deg: float) -> float:
+    """One blade's inertia about the shaft from ElastoDyn's mass distribution (kg m^2)."""
+    blade = DeckFile(ed.file("BldFile1"))
+    n = int(blade.number("NBlInpSt"))
+    table = blade.rows_after("AdjEdSt", n, 3, skip=3)  # BlFract, StrcTwst, BMassDen
+    length = tip_radius - hub_radius
+    span = table[:, 0] * length
+    mass = table[:, 2] * blade.number("AdjBlMs")
+    arm = (hub_radius + span) * np.cos(np.radians(precone_deg))
+    integrand = mass * arm**2
+    return float(np.sum(0.5 * (integrand[1:] + integrand[:-1]) * np.diff(span)))
+
+
 def read_turbine_model(fst_path: Path) -> TurbineModel:
     """The rotor, nacelle and tower geometry and the aerodynamic data of an OpenFAST deck."""
     fst = DeckFile(fst_path)
@@ -121,12 +134,14 @@ def read_turbine_model(fst_path: Path) -> TurbineModel:
         max_iter=int(ad.number("MaxIter")),
     )
     tower_height, tower_base = ed.number("TowerHt"), ed.number("TowerBsHt")
+    sd = DeckFile(fst.file("ServoFile"))
+    tip, hub, cone = ed.number("TipRad"), ed.number("HubRad"), ed.number("PreCone(1)")
     return TurbineModel(
         name=fst.path.stem,
         num_blades=int(ed.number("NumBl")),
-        tip_radius=ed.number("TipRad"),
-        hub_radius=ed.number("HubRad"),
-        precone_deg=ed.number("PreCone(1)"),
+        tip_radius=tip,
+        hub_radius=hub,
+        precone_deg=cone,
         shaft_tilt_deg=ed.number("ShftTilt"),
         overhang=ed.number("OverHang"),
         twr2shft=ed.number("Twr2Shft"),
@@ -135,9 +150,17 @@ def read_turbine_model(fst_path: Path) -> TurbineModel:
         kinematic_viscosity=kin_visc,
         blade=blade,
         airfoils=airfoils,
+        blade_inertia=blade_inertia(ed, tip, hub, cone),
         hub_inertia=ed.number("HubIner"),
         generator_inertia=ed.number("GenIner"),
         gearbox_ratio=ed.number("GBRatio"),
+        gearbox_efficiency=ed.number("GBoxEff") / 100.0,
+        generator_efficiency=sd.number("GenEff") / 100.0,
+        drivetrain_stiffness=ed.number("DTTorSpr"),
+        drivetrain_damping=ed.number("DTTorDmp"),
+        drivetrain_dof=ed.flag("DrTrDOF"),
+        controller_infile=str(sd.file("DLL_InFile")),
+        controller_dt=sd.number("DLL_DT", default=0.0),
         bem=bem,
         tower_base_height=tower_base,
         rotor_speed_rpm=ed.number("RotSpeed"),

@@ -50,15 +50,23 @@ class TurbineModel:
     kinematic_viscosity: float
     blade: np.ndarray  # rows: span, curve_ac, sweep_ac, curve_ang_deg, twist_deg, chord, airfoil (1-based)
     airfoils: list[Airfoil]
+    blade_inertia: float = 0.0  # kg m^2, one blade about the shaft (from ElastoDyn's BMassDen)
     hub_inertia: float = 0.0  # kg m^2 about the shaft (ElastoDyn HubIner)
     generator_inertia: float = 0.0  # kg m^2 about the high-speed shaft (ElastoDyn GenIner)
     gearbox_ratio: float = 1.0  # ElastoDyn GBRatio
+    gearbox_efficiency: float = 1.0  # ElastoDyn GBoxEff / 100
+    generator_efficiency: float = 1.0  # ServoDyn GenEff / 100
+    drivetrain_stiffness: float = 0.0  # N m/rad (ElastoDyn DTTorSpr)
+    drivetrain_damping: float = 0.0  # N m s/rad (ElastoDyn DTTorDmp)
+    drivetrain_dof: bool = False  # ElastoDyn DrTrDOF
     time_step: float = 0.02
     bem: BemOptions = field(default_factory=BemOptions)
     # Not read by libfast's rotor: kept for the host (hub height, initial state).
     tower_base_height: float = 0.0
     rotor_speed_rpm: float = 0.0
     blade_pitch_deg: float = 0.0
+    controller_infile: str = ""  # ServoDyn DLL_InFile, resolved
+    controller_dt: float = 0.0  # ServoDyn DLL_DT; 0 = the turbine step
 
     @property
     def hub_height(self) -> float:
@@ -78,15 +86,21 @@ class TurbineModel:
             "tower_length": self.tower_length,
             "air_density": self.air_density,
             "kinematic_viscosity": self.kinematic_viscosity,
+            "blade_inertia": self.blade_inertia,
             "hub_inertia": self.hub_inertia,
             "generator_inertia": self.generator_inertia,
             "gearbox_ratio": self.gearbox_ratio,
+            "gearbox_efficiency": self.gearbox_efficiency,
+            "generator_efficiency": self.generator_efficiency,
+            "drivetrain_stiffness": self.drivetrain_stiffness,
+            "drivetrain_damping": self.drivetrain_damping,
             "time_step": self.time_step,
         }
         out += [f"{k} {v!r}" for k, v in scalars.items()]  # plain floats and ints
         b = self.bem
         for flag in ("tip_loss", "hub_loss", "tan_ind", "ai_drag", "ti_drag", "skew_model", "curvature"):
             out.append(f"{flag} {int(getattr(b, flag))}")
+        out.append(f"drivetrain_dof {int(self.drivetrain_dof)}")
         out += [f"skew_factor {b.skew_factor!r}", f"tolerance {b.tolerance!r}", f"max_iter {b.max_iter}"]
         out.append(f"blade_nodes {len(self.blade)}")
         out.append("# span curve_ac sweep_ac curve_ang_deg twist_deg chord airfoil")

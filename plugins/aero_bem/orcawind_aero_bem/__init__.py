@@ -35,7 +35,19 @@ OPTIONS = {
     "ti_drag": Option("bool", None, "drag in the tangential induction (AeroDyn TIDrag)"),
     "skew_model": Option("bool", None, "Pitt/Peters skewed-wake correction (AeroDyn Skew_Mod = 1)"),
     "curvature": Option("bool", True, "blade prebend and sweep (AeroDyn BlCrvAC, BlSwpAC, BlCrvAng)"),
+    "drivetrain_dof": Option("bool", None, "torsionally flexible shaft (ElastoDyn DrTrDOF)"),
+    "pitch_actuator": Option(
+        "string",
+        "none",
+        "between the controller's demand and the blades (ROSCO's PA_Mode already models one)",
+        choices=("none", "first-order", "second-order"),
+    ),
+    "pitch_time_constant": Option("number", 0.1, "first-order pitch actuator", "s", positive=True),
+    "pitch_frequency": Option("number", 10.0, "second-order pitch actuator natural frequency", "rad/s", positive=True),
+    "pitch_damping": Option("number", 0.7, "second-order pitch actuator damping ratio", positive=True),
+    "pitch_rate_limit": Option("number", 0.0, "pitch actuator rate limit; 0 = none", "deg/s", minimum=0.0),
 }
+ACTUATORS = {"none": 0, "first-order": 1, "second-order": 2}
 
 
 def turbine_model(options: Mapping, case_dir: Path, dt: float, ctx: BackendContext | None = None) -> TurbineModel:
@@ -48,6 +60,8 @@ def turbine_model(options: Mapping, case_dir: Path, dt: float, ctx: BackendConte
     for name in SWITCHES:
         if options.get(name) is not None:
             setattr(model.bem, name, options[name])
+    if options.get("drivetrain_dof") is not None:
+        model.drivetrain_dof = options["drivetrain_dof"]
     model.time_step = dt
     return model
 
@@ -61,18 +75,31 @@ class BemTurbine:
     def __init__(self, ctx: BackendContext):
         case, opts = ctx.case, ctx.options
         self.body = next(t.body for t in case.turbines if t.name == ctx.name)
+        self.controller = None
         model = turbine_model(opts, ctx.case_dir, case.dt_turbine, ctx)
         self.position = tower_base(opts, model)
         self.heading = rot_z(np.radians(opts["heading"]))
         self.lib = Turbine(model.to_text())
         wind = case.wind
         ref = wind.reference_height if wind.reference_height is not None else _first_hub_height(case)
-        self.lib.set_wind_steady(wind.speed, ref, wind.shear_exponent, wind.direction, wind.upflow)
+        if wind.kind == "uniform":
+            self.lib.set_wind_uniform(wind.times, wind.speeds, ref, wind.shear_exponent, wind.direction, wind.upflow)
+        else:
+            self.lib.set_wind_steady(wind.speed, ref, wind.shear_exponent, wind.direction, wind.upflow)
         rpm = opts["rotor_speed"] if opts["rotor_speed"] is not None else model.rotor_speed_rpm
         pitch = opts["pitch"] if opts["pitch"] is not None else model.blade_pitch_deg
         self.lib.set_rotor_speed(rpm * np.pi / 30.0)
         self.lib.set_blade_pitch([np.radians(pitch)] * model.num_blades)
         self.lib.set_azimuth(np.radians(opts["azimuth"]))
+        kind = ACTUATORS[opts["pitch_actuator"]]
+        parameter = {0: 0.0, 1: opts["pitch_time_constant"], 2: opts["pitch_frequency"]}[kind]
+        self.lib.set_pitch_actuator(kind, parameter, opts["pitch_damping"], np.radians(opts["pitch_rate_limit"]))
+        turbine = next(t for t in case.turbines if t.name == ctx.name)
+        if turbine.controller is not None:
+            prefix = f"{ctx.prefix}.controller"
+            cctx = BackendContext(ctx.name, turbine.controller.options, case, ctx.case_dir, ctx.file, prefix)
+            self.controller = turbine.controller.spec.factory(cctx)
+            self.controller.attach(self.lib, model)
         self._base = np.zeros(3)
         self._ref = np.zeros(3)
 
@@ -106,7 +133,11 @@ class BemTurbine:
         return dict(zip(self.lib.channels, self.lib.units))
 
     def finalize(self) -> None:
-        pass
+        try:
+            self.lib.end()
+        finally:
+            if self.controller is not None:
+                self.controller.finalize()
 
 
 def _first_hub_height(case) -> float:
