@@ -302,7 +302,7 @@ LF_EXPORT int lf_set_controller_bladed(lf_turbine *t, const char *library, const
     std::string error;
     auto controller = lf::load_bladed_controller(library, infile, outname, error);
     if (!controller) return t->fail(LF_ERR_CONTROLLER, error);
-    t->turbine.set_controller(std::move(controller), dt > 0.0 ? dt : t->turbine.dt);
+    t->turbine.set_controller(std::move(controller), dt);
     return t->ok();
     LF_END(t)
 }
@@ -312,7 +312,7 @@ LF_EXPORT int lf_set_controller_callback(lf_turbine *t, lf_controller_fn fn, voi
     if (!fn) return t->fail(LF_ERR_NULL, "lf_set_controller_callback: null function");
     if (t->turbine.running()) return t->fail(LF_ERR_STATE, "lf_set_controller_callback: only before lf_start");
     if (!(dt >= 0.0)) return t->fail(LF_ERR_TIME, "lf_set_controller_callback: dt must be >= 0");
-    t->turbine.set_controller(lf::callback_controller(fn, user), dt > 0.0 ? dt : t->turbine.dt);
+    t->turbine.set_controller(lf::callback_controller(fn, user), dt);
     return t->ok();
     LF_END(t)
 }

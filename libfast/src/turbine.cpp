@@ -13,7 +13,7 @@ Turbine::Turbine(const TurbineModel &model)
 
 void Turbine::set_controller(std::unique_ptr<Controller> controller, double dt_controller) {
     controller_ = std::move(controller);
-    controller_dt_ = dt_controller;
+    requested_controller_dt_ = dt_controller;
 }
 
 void Turbine::set_pitch_actuator(int kind, double parameter, double damping, double rate_limit) {
@@ -105,6 +105,7 @@ int Turbine::start(const Kinematics &k, double t0, std::string &error) {
     generator_torque_ = 0.0;
     evaluate(k);
     if (controller_) {
+        controller_dt_ = requested_controller_dt_ > 0.0 ? requested_controller_dt_ : dt;
         io_.pitch_demand[0] = io_.pitch_demand[1] = io_.pitch_demand[2] = inputs.pitch[0];
         if (int s = call_controller(0, k, error)) return s;
         generator_torque_ = io_.generator_torque_demand;

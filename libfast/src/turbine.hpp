@@ -50,6 +50,7 @@ class Turbine {
     Drivetrain drivetrain_;
     std::array<PitchActuator, 3> actuators_;
     std::unique_ptr<Controller> controller_;
+    double requested_controller_dt_ = 0.0;  // 0: the turbine step at start
     double controller_dt_ = 0.0, next_call_ = 0.0;
     lf_controller_io io_{};
     double generator_torque_ = 0.0;  // applied, high-speed shaft
