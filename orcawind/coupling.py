@@ -33,6 +33,15 @@ class Simulation:
     def __init__(self, case: Case):
         self.case = case
         self.backends: list[tuple[str, Backend]] = []  # (channel prefix, backend)
+        try:
+            self._build(case)
+        except BaseException:
+            for _, backend in self.backends:
+                backend.finalize()
+            raise
+        self._body_prefix = [f"{b.name}." if len(case.bodies) > 1 else "" for b in case.bodies]
+
+    def _build(self, case: Case) -> None:
         many_turbines, many_bodies = len(case.turbines) > 1, len(case.bodies) > 1
         file = case.file
         for i, body in enumerate(case.bodies):
@@ -42,7 +51,6 @@ class Simulation:
         for i, turbine in enumerate(case.turbines):
             ctx = BackendContext(turbine.name, turbine.backend.options, case, case.directory, file, f"turbines[{i}]")
             self.backends.append((f"{turbine.name}." if many_turbines else "", turbine.backend.spec.factory(ctx)))
-        self._body_prefix = [f"{b.name}." if many_bodies else "" for b in case.bodies]
 
     def states(self, t: float) -> dict[str, BodyState]:
         return {b.name: b.motion.state(t) for b in self.case.bodies}

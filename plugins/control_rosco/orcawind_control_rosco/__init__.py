@@ -62,10 +62,14 @@ class Rosco:
         if not infile.is_file():
             raise self.ctx.error("infile", f"no such controller input file {str(infile)!r}")
         self._folder = Path(tempfile.mkdtemp(prefix="orcawind-controller-"))
-        prepared = prepare_infile(infile, self._folder, opts["logging_level"])
-        outname = Path.cwd() / self.ctx.name if opts["logging_level"] > 0 else self._folder / self.ctx.name
-        dt = opts["dt"] if opts["dt"] is not None else model.controller_dt
-        turbine.set_controller_bladed(library, prepared, outname, dt)
+        try:
+            prepared = prepare_infile(infile, self._folder, opts["logging_level"])
+            outname = Path.cwd() / self.ctx.name if opts["logging_level"] > 0 else self._folder / self.ctx.name
+            dt = opts["dt"] if opts["dt"] is not None else model.controller_dt
+            turbine.set_controller_bladed(library, prepared, outname, dt)
+        except BaseException:
+            self.finalize()
+            raise
 
     def finalize(self) -> None:
         if self._folder is not None:
