@@ -8,6 +8,21 @@ import numpy as np
 
 DOF_NAMES = ("PtfmSurge", "PtfmSway", "PtfmHeave", "PtfmRoll", "PtfmPitch", "PtfmYaw")
 DOF_UNITS = ("m", "m", "m", "deg", "deg", "deg")
+MOTION_NAMES = (
+    "PtfmTVxi",
+    "PtfmTVyi",
+    "PtfmTVzi",
+    "PtfmRVxi",
+    "PtfmRVyi",
+    "PtfmRVzi",
+    "PtfmTAxi",
+    "PtfmTAyi",
+    "PtfmTAzi",
+    "PtfmRAxi",
+    "PtfmRAyi",
+    "PtfmRAzi",
+)
+MOTION_UNITS = ("m/s",) * 3 + ("deg/s",) * 3 + ("m/s^2",) * 3 + ("deg/s^2",) * 3
 
 
 def rot_x(a: float) -> np.ndarray:
@@ -36,6 +51,33 @@ def matrix_to_euler(r: np.ndarray) -> tuple[float, float, float]:
     roll = np.arctan2(r[2, 1], r[2, 2])
     yaw = np.arctan2(r[1, 0], r[0, 0])
     return float(roll), float(pitch), float(yaw)
+
+
+@dataclass
+class MassProperties:
+    """Mass, centre of mass and inertia about the centre of mass, in the body frame."""
+
+    mass: float
+    cm: np.ndarray
+    inertia: np.ndarray  # 3x3 about cm
+
+    @staticmethod
+    def point(mass: float, position, inertia=None) -> MassProperties:
+        return MassProperties(
+            mass,
+            np.asarray(position, dtype=float),
+            np.zeros((3, 3)) if inertia is None else np.asarray(inertia, dtype=float),
+        )
+
+    def __add__(self, other: MassProperties) -> MassProperties:
+        m = self.mass + other.mass
+        cm = (self.mass * self.cm + other.mass * other.cm) / m
+        return MassProperties(m, cm, self.about(cm) + other.about(cm))
+
+    def about(self, point: np.ndarray) -> np.ndarray:
+        """Inertia about another point (parallel axes)."""
+        d = self.cm - point
+        return self.inertia + self.mass * (d @ d * np.eye(3) - np.outer(d, d))
 
 
 @dataclass

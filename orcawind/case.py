@@ -11,8 +11,11 @@ from typing import Any
 import numpy as np
 
 from . import plugins
-from .bodies import PrescribedMotion
+from .bodies import MassProperties, PrescribedMotion
+from .environment import waves
+from .environment.waves import WaveComponents
 from .errors import CaseError
+from .io.data import resolve
 from .schema import Option, check_table
 
 if sys.version_info >= (3, 11):
@@ -24,6 +27,41 @@ SIMULATION = {
     "tmax": Option("number", 60.0, "simulated time", "s", positive=True),
     "dt_global": Option("number", 0.2, "host step: bodies, hydrodynamics and mooring", "s", positive=True),
     "dt_turbine": Option("number", 0.02, "largest turbine sub-step inside libfast", "s", positive=True),
+    "integrator": Option(
+        "string",
+        "generalized-alpha",
+        "free bodies: implicit generalized-alpha, or explicit rk4",
+        choices=("generalized-alpha", "rk4"),
+    ),
+    "spectral_radius": Option(
+        "number", 0.8, "generalized-alpha high-frequency spectral radius (1: no dissipation)", minimum=0.0
+    ),
+}
+ENVIRONMENT = {
+    "gravity": Option("number", 9.81, "gravitational acceleration (the IEA deck's value)", "m/s^2", positive=True),
+    "water_density": Option("number", 1025.0, "sea water density", "kg/m^3", positive=True),
+    "water_depth": Option("number", 200.0, "water depth", "m", positive=True),
+}
+WAVES = {
+    "kind": Option(
+        "string",
+        "still",
+        "still, regular (Airy), jonswap, or record (an elevation time series)",
+        choices=("still", "regular", "jonswap", "record"),
+    ),
+    "height": Option("number", 0.0, "regular: wave height (crest to trough)", "m", minimum=0.0),
+    "period": Option("number", 10.0, "regular: wave period", "s", positive=True),
+    "hs": Option("number", 0.0, "jonswap: significant wave height", "m", minimum=0.0),
+    "tp": Option("number", 10.0, "jonswap: peak period", "s", positive=True),
+    "gamma": Option("number", 1.0, "jonswap: peak enhancement factor", minimum=1.0),
+    "seed": Option("integer", 1, "jonswap: random phases"),
+    "omega_min": Option("number", 0.1, "jonswap: lowest component", "rad/s", positive=True),
+    "omega_max": Option("number", 3.0, "jonswap: highest component", "rad/s", positive=True),
+    "repeat": Option(
+        "number", 3600.0, "jonswap: the sea repeats after this long (sets the frequency step)", "s", positive=True
+    ),
+    "file": Option("string", "", "record: two columns, time (s) and elevation (m) at the platform origin"),
+    "direction": Option("number", 0.0, "propagation direction about z, 0 = towards +x", "deg"),
 }
 WIND = {
     "kind": Option(
@@ -57,6 +95,29 @@ MOTION = {
 BODY = {
     "name": Option("string", doc="name used by turbines, lines and output channels"),
     "position": Option("vector", [0.0, 0.0, 0.0], "reference point at rest, global frame", "m", length=3),
+    "dynamics": Option(
+        "string",
+        "prescribed",
+        "prescribed ([bodies.motion]) or free (solved by the host)",
+        choices=("prescribed", "free"),
+    ),
+    "structure": Option(
+        "string",
+        "",
+        "free: an OpenFAST deck whose ElastoDyn platform and turbine masses make "
+        "the body (`rosco:NAME` or a .fst path)",
+    ),
+    "mass": Option("number", 0.0, "free, without `structure`: mass", "kg", minimum=0.0),
+    "cm": Option("vector", [0.0, 0.0, 0.0], "free, without `structure`: centre of mass, body frame", "m", length=3),
+    "inertia": Option(
+        "vector",
+        [0.0, 0.0, 0.0],
+        "free, without `structure`: principal inertias about the cm",
+        "kg m^2",
+        length=3,
+        minimum=0.0,
+    ),
+    "initial": Option("vector", [0.0] * 6, "free: initial surge, sway, heave (m), roll, pitch, yaw (deg)", length=6),
 }
 TURBINE = {
     "name": Option("string", doc="name used in output channels"),
@@ -94,8 +155,10 @@ class Wind:
 class Body:
     name: str
     position: np.ndarray
-    motion: PrescribedMotion
+    motion: PrescribedMotion | None  # None: free
     hydro: Choice | None = None
+    mass: MassProperties | None = None  # free bodies
+    initial: np.ndarray | None = None  # free bodies: initial DOFs (m, rad)
 
 
 @dataclass
@@ -119,6 +182,12 @@ class Case:
     output_file: str
     channels: list[str] = field(default_factory=list)
     file: str = ""  # the path as the user gave it, for messages
+    integrator: str = "generalized-alpha"
+    spectral_radius: float = 0.8
+    gravity: float = 9.81
+    water_density: float = 1025.0
+    water_depth: float = 200.0
+    waves: WaveComponents = field(default_factory=waves.still)
 
     @property
     def directory(self) -> Path:
@@ -183,6 +252,39 @@ def _motion(data: dict, file: str, prefix: str, origin: np.ndarray) -> Prescribe
     )
 
 
+def _waves(w: dict, tmax: float, file: str, path: Path) -> WaveComponents:
+    direction = np.radians(w["direction"])
+    if w["kind"] == "regular":
+        return waves.regular(w["height"], w["period"], direction)
+    if w["kind"] == "jonswap":
+        if w["omega_max"] <= w["omega_min"]:
+            raise CaseError(file, "environment.waves.omega_max", f"expected > omega_min, got {w['omega_max']}")
+        return waves.jonswap(
+            w["hs"], w["tp"], w["gamma"], w["seed"], max(w["repeat"], tmax), w["omega_min"], w["omega_max"], direction
+        )
+    if w["kind"] == "record":
+        if not w["file"]:
+            raise CaseError(file, "environment.waves.file", "missing; kind record reads an elevation file")
+        record = resolve(w["file"], path.parent)
+        if not record.is_file():
+            raise CaseError(file, "environment.waves.file", f"no such file {str(record)!r}")
+        return waves.from_record(record, direction)
+    return waves.still()
+
+
+def _mass(b: dict, file: str, prefix: str, base: Path) -> MassProperties:
+    if b["structure"]:
+        from .io.openfast import structure_mass
+
+        deck = resolve(b["structure"], base)
+        if not deck.is_file():
+            raise CaseError(file, f"{prefix}.structure", f"no such OpenFAST deck {str(deck)!r}")
+        return structure_mass(deck)
+    if b["mass"] <= 0:
+        raise CaseError(file, f"{prefix}.mass", "a free body needs `structure` or a positive `mass`")
+    return MassProperties(b["mass"], np.array(b["cm"]), np.diag(b["inertia"]))
+
+
 def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
     file = file or str(path)
     for key in data:
@@ -196,9 +298,8 @@ def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
     env = data.get("environment", {})
     if not isinstance(env, dict):
         raise CaseError(file, "environment", f"expected a table, got {env!r}")
-    for key in env:
-        if key != "wind":
-            raise CaseError(file, f"environment.{key}", "unknown key (known keys: wind)")
+    environment = check_table(env, ENVIRONMENT, file, "environment", ignore=("wind", "waves"))
+    sea = _waves(check_table(env.get("waves", {}), WAVES, file, "environment.waves"), sim["tmax"], file, path)
     w = check_table(env.get("wind", {"speed": 0.0}), WIND, file, "environment.wind")  # no table: still air
     if w["kind"] == "steady" and w["speed"] is None:
         raise CaseError(file, "environment.wind.speed", "missing; expected a number >= 0 (m/s)")
@@ -234,14 +335,22 @@ def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
             raise CaseError(file, prefix, f"expected a table, got {raw!r}")
         b = check_table(raw, BODY, file, prefix, ignore=("motion", "hydro"))
         origin = np.array(b["position"])
-        motion = _motion(raw.get("motion", {}), file, f"{prefix}.motion", origin)
+        mass, initial, motion = None, None, None
+        if b["dynamics"] == "free":
+            if "motion" in raw:
+                raise CaseError(file, f"{prefix}.motion", "a free body has no prescribed motion")
+            mass = _mass(b, file, prefix, path.parent)
+            deg = np.array([1, 1, 1, np.pi / 180, np.pi / 180, np.pi / 180])
+            initial = np.array(b["initial"]) * deg
+        else:
+            motion = _motion(raw.get("motion", {}), file, f"{prefix}.motion", origin)
         hydro = None
         if "hydro" in raw:
             h = raw["hydro"]
             if not isinstance(h, dict) or "backend" not in h:
                 raise CaseError(file, f"{prefix}.hydro", "expected a table with a `backend` key")
             hydro = _choice("hydro", h, file, f"{prefix}.hydro", {"backend": h["backend"]})
-        bodies.append(Body(b["name"], origin, motion, hydro))
+        bodies.append(Body(b["name"], origin, motion, hydro, mass, initial))
     names = [b.name for b in bodies]
     if len(set(names)) != len(names):
         raise CaseError(file, "bodies", f"body names must be unique, got {names}")
@@ -282,6 +391,12 @@ def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
         out["file"],
         out["channels"],
         file,
+        sim["integrator"],
+        sim["spectral_radius"],
+        environment["gravity"],
+        environment["water_density"],
+        environment["water_depth"],
+        sea,
     )
 
 

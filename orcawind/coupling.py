@@ -1,8 +1,4 @@
-"""The host's time loop: bodies advance one global step, then every backend follows them.
-
-In this version the bodies follow their prescribed motion; each backend (turbine, hydro, ...)
-is brought to t_{n+1} with the bodies' kinematics at t_{n+1}, and libfast sub-steps inside.
-"""
+"""The host's time loop: the global-step scheduler between turbines, bodies and their backends."""
 
 from __future__ import annotations
 
@@ -11,9 +7,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .bodies import DOF_NAMES, DOF_UNITS, BodyState
+from .bodies import DOF_NAMES, DOF_UNITS, MOTION_NAMES, MOTION_UNITS, BodyState
 from .case import Case
 from .errors import CaseError
+from .integrate import BodySystem, FreeBody, GeneralizedAlpha, RungeKutta4, cross
 from .io.recording import Recorder
 from .plugins import Backend, BackendContext
 
@@ -30,9 +27,17 @@ class Results:
 
 
 class Simulation:
+    """One case in time. Per host step t_n -> t_{n+1} (paper section 2.3):
+    1. every turbine sub-steps to t_{n+1}, standing on its body as it is at t_n (prescribed bodies:
+       at t_{n+1}); its aerodynamic loads are then held over the step;
+    2. the free bodies advance to t_{n+1} (generalized-alpha or RK4), hydrodynamics evaluated at
+       the trial states inside the step;
+    3. the body backends (hydro, ...) commit t_{n+1}."""
+
     def __init__(self, case: Case):
         self.case = case
-        self.backends: list[tuple[str, Backend]] = []  # (channel prefix, backend)
+        self.turbines: list[tuple[str, Backend]] = []  # (channel prefix, backend)
+        self.body_backends: list[tuple[str, Backend]] = []
         try:
             self._build(case)
         except BaseException:
@@ -40,6 +45,15 @@ class Simulation:
                 backend.finalize()
             raise
         self._body_prefix = [f"{b.name}." if len(case.bodies) > 1 else "" for b in case.bodies]
+        self._free = [b for b in case.bodies if b.motion is None]
+        self._prescribed = [b for b in case.bodies if b.motion is not None]
+        self.system = None
+        if self._free:
+            self._setup_free_bodies()
+
+    @property
+    def backends(self) -> list[tuple[str, Backend]]:
+        return self.body_backends + self.turbines
 
     def _build(self, case: Case) -> None:
         many_turbines, many_bodies = len(case.turbines) > 1, len(case.bodies) > 1
@@ -47,22 +61,85 @@ class Simulation:
         for i, body in enumerate(case.bodies):
             if body.hydro is not None:
                 ctx = BackendContext(body.name, body.hydro.options, case, case.directory, file, f"bodies[{i}].hydro")
-                self.backends.append((f"{body.name}." if many_bodies else "", body.hydro.spec.factory(ctx)))
+                self.body_backends.append((f"{body.name}." if many_bodies else "", body.hydro.spec.factory(ctx)))
         for i, turbine in enumerate(case.turbines):
             ctx = BackendContext(turbine.name, turbine.backend.options, case, case.directory, file, f"turbines[{i}]")
-            self.backends.append((f"{turbine.name}." if many_turbines else "", turbine.backend.spec.factory(ctx)))
+            self.turbines.append((f"{turbine.name}." if many_turbines else "", turbine.backend.spec.factory(ctx)))
+
+    def _setup_free_bodies(self) -> None:
+        case = self.case
+        for _, backend in self.body_backends:
+            if not hasattr(backend, "trial_loads"):
+                raise CaseError(
+                    case.file,
+                    "bodies",
+                    f"the backend {type(backend).__name__} cannot act on a free body (it has no trial_loads)",
+                )
+        free = []
+        for b in self._free:
+            added = np.zeros((6, 6))
+            for _, backend in self.body_backends:
+                if hasattr(backend, "added_mass"):
+                    added = added + backend.added_mass().get(b.name, 0.0)
+            free.append(FreeBody(b.name, b.position, b.mass, added))
+        q0 = np.concatenate([b.initial for b in self._free])
+        self.system = BodySystem(free, q0, np.zeros_like(q0))
+        if case.integrator == "rk4":
+            self.integrator = RungeKutta4()
+        else:
+            self.integrator = GeneralizedAlpha(case.spectral_radius)
+        self._held = [np.zeros(6) for _ in free]
 
     def states(self, t: float) -> dict[str, BodyState]:
-        return {b.name: b.motion.state(t) for b in self.case.bodies}
+        out = {b.name: b.motion.state(t) for b in self.case.bodies if b.motion is not None}
+        if self.system is not None:
+            s = self.system
+            out.update({b.name: st for b, st in zip(self._free, s.states(s.q, s.qd, s.qdd))})
+        return out
+
+    def _forces(self, t: float, free_states: list[BodyState]) -> list[np.ndarray]:
+        """Gravity, the body backends at the trial states, and the held turbine loads."""
+        states = {b.name: b.motion.state(t) for b in self._prescribed}
+        states.update({b.name: st for b, st in zip(self._free, free_states)})
+        g = self.case.gravity
+        out = []
+        for body, state, held in zip(self._free, free_states, self._held):
+            weight = np.array([0.0, 0.0, -body.mass.mass * g])
+            arm = state.orientation @ body.mass.cm
+            out.append(np.concatenate([weight, cross(arm, weight)]) + held)
+        for _, backend in self.body_backends:
+            loads = backend.trial_loads(t, states)
+            for i, body in enumerate(self._free):
+                if body.name in loads:
+                    out[i] = out[i] + loads[body.name]
+        return out
+
+    def _linearization(self) -> tuple[np.ndarray, np.ndarray]:
+        n = 6 * len(self._free)
+        k, c = np.zeros((n, n)), np.zeros((n, n))
+        for _, backend in self.body_backends:
+            if hasattr(backend, "linearization"):
+                for name, (kb, cb) in backend.linearization().items():
+                    i = next((j for j, b in enumerate(self._free) if b.name == name), None)
+                    if i is not None:
+                        k[6 * i : 6 * i + 6, 6 * i : 6 * i + 6] += kb
+                        c[6 * i : 6 * i + 6, 6 * i : 6 * i + 6] += cb
+        return k, c
+
+    def _hold_turbine_loads(self) -> None:
+        for i, body in enumerate(self._free):
+            self._held[i] = sum((b.loads().get(body.name, np.zeros(6)) for _, b in self.turbines), np.zeros(6))
 
     def _sample(self, t: float, states: dict[str, BodyState]) -> tuple[list[str], list[str], list[float]]:
         names, units, values = ["Time"], ["s"], [t]
         for body, prefix in zip(self.case.bodies, self._body_prefix):
-            q = states[body.name].dofs(body.position)
+            s = states[body.name]
+            q = s.dofs(body.position)
             q[3:] = np.degrees(q[3:])
-            names += [prefix + n for n in DOF_NAMES]
-            units += list(DOF_UNITS)
-            values += q.tolist()
+            names += [prefix + n for n in DOF_NAMES + MOTION_NAMES]
+            units += list(DOF_UNITS + MOTION_UNITS)
+            values += q.tolist() + s.velocity.tolist() + np.degrees(s.angular_velocity).tolist()
+            values += s.acceleration.tolist() + np.degrees(s.angular_acceleration).tolist()
         for prefix, backend in self.backends:
             out, unit = backend.outputs(), backend.units()
             names += [prefix + n for n in out]
@@ -76,6 +153,10 @@ class Simulation:
         states = self.states(0.0)
         for _, backend in self.backends:
             backend.initialize(0.0, states)
+        if self.system is not None:
+            self._hold_turbine_loads()
+            self.integrator.start(self.system, 0.0, self._forces)
+            states = self.states(0.0)
         names, units, first = self._sample(0.0, states)
         keep = self._selection(names)
         rows = [[first[i] for i in keep]]
@@ -84,10 +165,18 @@ class Simulation:
         try:
             if recorder:
                 recorder.write(0.0, rows[0])
+            t_prev = 0.0
             for n in range(1, steps + 1):
                 t = min(n * case.dt_global, case.tmax)
+                held = self.states(t) if self.system is None else {**self.states(t), **self.states(t_prev)}
+                for _, backend in self.turbines:
+                    backend.advance(t, held)
+                if self.system is not None:
+                    self._hold_turbine_loads()
+                    k, c = self._linearization()
+                    self.integrator.step(self.system, t_prev, t - t_prev, self._forces, k, c)
                 states = self.states(t)
-                for _, backend in self.backends:
+                for _, backend in self.body_backends:
                     backend.advance(t, states)
                 values = self._sample(t, states)[2]
                 row = [values[i] for i in keep]
@@ -96,6 +185,7 @@ class Simulation:
                     recorder.write(t, row)
                 if progress:
                     progress(t)
+                t_prev = t
         finally:
             if recorder:
                 recorder.close()

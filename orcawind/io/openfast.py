@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..bodies import MassProperties
 from ..errors import DeckError
 from .turbine_model import Airfoil, BemOptions, TurbineModel
 
@@ -103,6 +104,64 @@ def blade_inertia(ed: DeckFile, tip_radius: float, hub_radius: float, precone_de
     arm = (hub_radius + span) * np.cos(np.radians(precone_deg))
     integrand = mass * arm**2
     return float(np.sum(0.5 * (integrand[1:] + integrand[:-1]) * np.diff(span)))
+
+
+def structure_mass(fst_path: Path) -> MassProperties:
+    """The platform and the whole turbine as one rigid body (ElastoDyn's masses and inertias), in the
+    platform frame about its reference point: tower from TMassDen, yaw bearing, nacelle, hub and the
+    generator about the shaft, three blades from BMassDen at 0, 120 and 240 deg azimuth."""
+    fst = DeckFile(fst_path)
+    ed = DeckFile(fst.file("EDFile"))
+    n = ed.number
+    platform = MassProperties(
+        n("PtfmMass"),
+        np.array([n("PtfmCMxt"), n("PtfmCMyt"), n("PtfmCMzt")]),
+        np.array(
+            [
+                [n("PtfmRIner"), -n("PtfmXYIner"), -n("PtfmXZIner")],
+                [-n("PtfmXYIner"), n("PtfmPIner"), -n("PtfmYZIner")],
+                [-n("PtfmXZIner"), -n("PtfmYZIner"), n("PtfmYIner")],
+            ]
+        ),
+    )
+    tower_file = DeckFile(ed.file("TwrFile"))
+    stations = int(tower_file.number("NTwInpSt"))
+    tower = tower_file.rows_after("AdjSSSt", stations, 2, skip=3)
+    base, top = n("TowerBsHt"), n("TowerHt")
+    z = base + tower[:, 0] * (top - base)
+    density = tower[:, 1] * tower_file.number("AdjTwMa")
+    weights = np.zeros_like(z)
+    weights[1:] += 0.5 * np.diff(z)
+    weights[:-1] += 0.5 * np.diff(z)
+    total = platform
+    for zi, mi in zip(z, density * weights):
+        total = total + MassProperties.point(mi, [0.0, 0.0, zi])
+    total = total + MassProperties.point(n("YawBrMass"), [0.0, 0.0, top])
+    nac = np.array([n("NacCMxn"), n("NacCMyn"), top + n("NacCMzn")])
+    nac_yaw = n("NacYIner") - n("NacMass") * (nac[0] ** 2 + nac[1] ** 2)
+    total = total + MassProperties.point(n("NacMass"), nac, np.diag([0.0, 0.0, nac_yaw]))
+    tilt, cone = np.radians(n("ShftTilt")), np.radians(n("PreCone(1)"))
+    shaft = np.array([np.cos(tilt), 0.0, np.sin(tilt)])
+    apex = np.array([0.0, 0.0, top + n("Twr2Shft")]) + n("OverHang") * shaft
+    spin = np.outer(shaft, shaft)
+    spin_inertia = n("HubIner") + n("GenIner") * n("GBRatio") ** 2
+    total = total + MassProperties.point(n("HubMass"), apex + n("HubCM") * shaft, spin_inertia * spin)
+    blade = DeckFile(ed.file("BldFile1"))
+    rows = blade.rows_after("AdjEdSt", int(blade.number("NBlInpSt")), 3, skip=3)
+    tip, hub = n("TipRad"), n("HubRad")
+    span = rows[:, 0] * (tip - hub)
+    mass = rows[:, 2] * blade.number("AdjBlMs")
+    w = np.zeros_like(span)
+    w[1:] += 0.5 * np.diff(span)
+    w[:-1] += 0.5 * np.diff(span)
+    up = np.cross(shaft, [0.0, 1.0, 0.0])
+    for k in range(int(n("NumBl"))):
+        psi = 2 * np.pi * k / n("NumBl")
+        radial = np.cos(psi) * up - np.sin(psi) * np.array([0.0, 1.0, 0.0])
+        axis = np.cos(cone) * radial + np.sin(cone) * shaft
+        for r, m in zip(hub + span, mass * w):
+            total = total + MassProperties.point(m, apex + r * axis)
+    return total
 
 
 def read_turbine_model(fst_path: Path) -> TurbineModel:

@@ -1,12 +1,185 @@
-"""Cummins-equation platform hydrodynamics from WAMIT data (issue #4).
+"""The `cummins` hydro backend: linear potential flow from WAMIT data, in the time domain.
 
-Registered now so that the plugin layout is complete; it provides no backend yet, and a case
-asking for `backend = "cummins"` is told which backends are installed.
-"""
+    (M + A_inf) qdd + integral K(tau) qd(t - tau) dtau + C q = F_exc(t) + rho g V0 e_z + F_visc
 
-from orcawind.plugins import BackendSpec, hookimpl
+K(tau) = 2/pi integral B(omega) cos(omega tau) domega (Cummins 1962; Ogilvie 1964). A_inf goes to
+the host's mass matrix (`added_mass`); the rest are the loads. First-order excitation comes from the
+same wave components as the elevation. HydroDyn's additional AddF0, AddCLin, AddBLin and AddBQuad
+are applied about the platform reference point."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+
+from orcawind.bodies import BodyState
+from orcawind.io.data import resolve
+from orcawind.io.openfast import DeckFile
+from orcawind.io.wamit import read_excitation, read_hydrostatics, read_radiation
+from orcawind.plugins import BackendContext, BackendSpec, hookimpl
+from orcawind.schema import Option
+
+OPTIONS = {
+    "model": Option(
+        "string",
+        "rosco:IEA-15-240-RWT-UMaineSemi",
+        "OpenFAST deck whose HydroDyn file and WAMIT data to use: `rosco:NAME` or a .fst path relative to the case",
+    ),
+    "radiation_tmax": Option(
+        "number", None, "length of the radiation kernel; default HydroDyn's RdtnTMax", "s", positive=True
+    ),
+    "excitation": Option("bool", True, "first-order wave excitation"),
+    "additional_damping": Option("bool", True, "HydroDyn's AddBLin and AddBQuad (the deck's viscous damping)"),
+    "extra_stiffness": Option(
+        "vector",
+        [0.0] * 6,
+        "diagonal stiffness added on top, e.g. a linearised mooring (N/m, N m/rad)",
+        length=6,
+        minimum=0.0,
+    ),
+}
+CHANNELS = ("Wave1Elev", "HydroFxi", "HydroFyi", "HydroFzi", "HydroMxi", "HydroMyi", "HydroMzi")
+UNITS = ("m", "N", "N", "N", "N-m", "N-m", "N-m")
+
+
+def retardation_kernel(omega: np.ndarray, damping: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """K(tau) (len(tau), 6, 6) by the cosine transform of B(omega), B linear between the WAMIT
+    frequencies and to zero at omega = 0, truncated at the highest frequency."""
+    fine = np.linspace(0.0, omega[-1], 4000)
+    b = np.stack(
+        [np.interp(fine, np.r_[0.0, omega], np.r_[0.0, damping[:, i, j]]) for i in range(6) for j in range(6)], axis=1
+    )  # (n, 36)
+    weights = np.full(len(fine), fine[1] - fine[0])
+    weights[[0, -1]] *= 0.5
+    cosine = np.cos(np.outer(tau, fine)) * weights  # (len(tau), n)
+    return (2 / np.pi * cosine @ b).reshape(len(tau), 6, 6)
+
+
+def matrix_after(deck: DeckFile, key: str, rows: int = 6) -> np.ndarray:
+    """HydroDyn's 6x6 matrices: the key's line holds the first row, the next lines the others."""
+    from orcawind.errors import DeckError
+
+    i = next((n for n, line in enumerate(deck.lines) if key in line.split()[6:7]), None)
+    if i is None:
+        raise DeckError(str(deck.path), f"key '{key}' not found")
+    try:
+        return np.array([[float(x) for x in deck.lines[i + k].split()[:6]] for k in range(rows)])
+    except (ValueError, IndexError):
+        raise DeckError(str(deck.path), f"{key}: expected a 6 x 6 matrix of numbers", i + 1) from None
+
+
+class Cummins:
+    def __init__(self, ctx: BackendContext):
+        case, opts = ctx.case, ctx.options
+        self.body = ctx.name
+        fst_path = resolve(opts["model"], ctx.case_dir)
+        if not fst_path.is_file():
+            raise ctx.error("model", f"no such OpenFAST deck {str(fst_path)!r}")
+        hd = DeckFile(DeckFile(fst_path).file("HydroFile"))
+        rho, g = case.water_density, case.gravity
+        ulen = hd.number("WAMITULEN")
+        root = Path(hd.path.parent / hd.string("PotFile"))
+        radiation = read_radiation(root.with_suffix(".1"), rho, ulen)
+        self.added_mass_infinite = radiation.added_mass_infinite
+        self.hydrostatics = read_hydrostatics(root.with_suffix(".hst"), rho, g, ulen) + np.diag(opts["extra_stiffness"])
+        self.volume = hd.number("PtfmVol0")
+        self.cob = np.array([hd.number("PtfmCOBxt"), hd.number("PtfmCOByt")])
+        self.buoyancy = rho * g * self.volume * np.array([0.0, 0.0, 1.0, self.cob[1], -self.cob[0], 0.0])
+        self.preload = np.array([float(hd.lines[hd._find("AddF0") + k].split()[0]) for k in range(6)])
+        self.hydrostatics = self.hydrostatics + matrix_after(hd, "AddCLin")
+        damping = opts["additional_damping"]
+        self.linear_damping = matrix_after(hd, "AddBLin") if damping else np.zeros((6, 6))
+        self.quadratic_damping = matrix_after(hd, "AddBQuad") if damping else np.zeros((6, 6))
+        self.origin = case.body(ctx.name).position
+        # Radiation memory on the host's step.
+        self.h = case.dt_global
+        tmax = opts["radiation_tmax"] or hd.number("RdtnTMax")
+        n = int(np.ceil(tmax / self.h))
+        self.kernel = retardation_kernel(radiation.omega, radiation.damping, self.h * np.arange(n + 1))
+        self.kernel[-1] *= 0.5  # trapezoidal end weight; the k = 0 weight is applied in `_radiation`
+        self.history = np.zeros((n + 1, 6))  # history[k] = velocity k steps back (history[0]: current step)
+        waves = case.waves
+        excitation = read_excitation(root.with_suffix(".3"), rho, g, ulen) if opts["excitation"] else None
+        self.waves = waves
+        self.wave_force = (
+            excitation.at(waves.omega, waves.direction) * waves.complex_amplitudes()[:, None]
+            if excitation is not None and len(waves.omega)
+            else np.zeros((0, 6), complex)
+        )
+        self._past = np.zeros(6)
+        self._load = np.zeros(6)
+        self._time = 0.0
+
+    # --- the host's interface ------------------------------------------------------------------
+    def added_mass(self) -> dict[str, np.ndarray]:
+        return {self.body: self.added_mass_infinite}
+
+    def linearization(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """Stiffness and damping estimates for the implicit solver's iteration matrix."""
+        u = self.history[0]
+        damping = self.linear_damping + 2.0 * self.quadratic_damping * np.abs(u)[None, :]
+        return {self.body: (self.hydrostatics, damping + 0.5 * self.h * self.kernel[0])}
+
+    def initialize(self, t0: float, bodies: Mapping[str, BodyState]) -> None:
+        self._time = t0
+        self.history[:] = 0.0
+        self.history[0] = self._velocity(bodies[self.body])
+        self._past = self.h * np.einsum("kij,kj->i", self.kernel[1:], self.history[:-1])
+        self._load = self.trial_loads(t0, bodies)[self.body]
+
+    def trial_loads(self, t: float, bodies: Mapping[str, BodyState]) -> dict[str, np.ndarray]:
+        """Loads at time t (within the current step) for trial body states, without committing them."""
+        state = bodies[self.body]
+        q = state.dofs(self.origin)
+        u = self._velocity(state)
+        radiation = 0.5 * self.h * self.kernel[0] @ u + self._past
+        viscous = self.linear_damping @ u + self.quadratic_damping @ (np.abs(u) * u)
+        load = self._excitation(t) + self.buoyancy + self.preload - self.hydrostatics @ q - radiation - viscous
+        return {self.body: load}
+
+    def advance(self, t: float, bodies: Mapping[str, BodyState]) -> None:
+        self._load = self.trial_loads(t, bodies)[self.body]
+        self.history = np.roll(self.history, 1, axis=0)
+        self.history[0] = self._velocity(bodies[self.body])
+        # the memory of the next step: velocities one and more steps back
+        self._past = self.h * np.einsum("kij,kj->i", self.kernel[1:], self.history[:-1])
+        self._time = t
+
+    def loads(self) -> dict[str, np.ndarray]:
+        return {self.body: self._load}
+
+    def outputs(self) -> dict[str, float]:
+        values = [float(self.waves.elevation(self._time)[0]) if len(self.waves.omega) else 0.0, *self._load.tolist()]
+        return dict(zip(CHANNELS, values))
+
+    def units(self) -> dict[str, str]:
+        return dict(zip(CHANNELS, UNITS))
+
+    def finalize(self) -> None:
+        pass
+
+    # --- parts ---------------------------------------------------------------------------------
+    @staticmethod
+    def _velocity(state: BodyState) -> np.ndarray:
+        return np.concatenate([state.velocity, state.angular_velocity])
+
+    def _excitation(self, t: float) -> np.ndarray:
+        if not len(self.wave_force):
+            return np.zeros(6)
+        return (self.wave_force * np.exp(1j * self.waves.omega * t)[:, None]).real.sum(axis=0)
 
 
 @hookimpl
 def orcawind_backends() -> list[BackendSpec]:
-    return []
+    return [
+        BackendSpec(
+            "cummins",
+            "hydro",
+            Cummins,
+            OPTIONS,
+            "Linear potential flow from WAMIT data: Cummins equation with radiation memory, "
+            "hydrostatics, first-order excitation, HydroDyn's additional damping",
+        )
+    ]

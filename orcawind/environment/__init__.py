@@ -1,0 +1,1 @@
+"""The environment the bodies and turbines are in: waves (and, in libfast, the wind)."""

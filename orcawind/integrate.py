@@ -1,0 +1,189 @@
+"""Time integration of the free rigid bodies: generalized-alpha (implicit) and RK4 (explicit reference).
+
+Each free body has six coordinates q = (x, y, z of its reference point, roll, pitch, yaw) with
+R = Rz(yaw) Ry(pitch) Rx(roll), and q' their rates; its angular velocity is w = E(q) q'_rot, so
+the Newton-Euler equations about the reference point, with no small-angle shortcut, read
+
+    M (T qdd + Tdot qd) + gyroscopic terms = F(t, q, qd)
+
+M holding the rigid-body mass about the reference point (and the hydrodynamic A_inf). Both
+integrators step this same system, so they can be compared."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from .bodies import BodyState, MassProperties
+
+# (t, states) -> forces and moments on every free body about its reference point, global frame
+ForceFunction = Callable[[float, list[BodyState]], list[np.ndarray]]
+
+
+def skew(v: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b for 3-vectors (numpy's general cross costs ten times more)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def rate_matrices(q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """R = Rz Ry Rx, E with w = E (roll', pitch', yaw'), and dE/dt (the roll axis turns with the yaw
+    and pitch rates, the pitch axis with the yaw rate)."""
+    cr, sr = math.cos(q[3]), math.sin(q[3])
+    cp, sp = math.cos(q[4]), math.sin(q[4])
+    cy, sy = math.cos(q[5]), math.sin(q[5])
+    r = np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
+    e_roll = r[:, 0]
+    e_pitch = np.array([-sy, cy, 0.0])
+    e_yaw = np.array([0.0, 0.0, 1.0])
+    e = np.column_stack((e_roll, e_pitch, e_yaw))
+    w_yaw = qd[5] * e_yaw
+    w_yaw_pitch = w_yaw + qd[4] * e_pitch
+    edot = np.column_stack((cross(w_yaw_pitch, e_roll), cross(w_yaw, e_pitch), np.zeros(3)))
+    return r, e, edot
+
+
+@dataclass
+class FreeBody:
+    """A body whose motion the host solves."""
+
+    name: str
+    origin: np.ndarray  # reference point at rest, global
+    mass: MassProperties  # body frame: cm and inertia relative to the reference point (the frame's origin)
+    added_mass: np.ndarray  # 6x6, global, constant (A_inf)
+
+    def __post_init__(self):
+        self._inertia_body = self.mass.about(np.zeros(3))
+
+    def state(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray | None = None) -> BodyState:
+        r, e, edot = rate_matrices(q, qd)
+        s = BodyState(self.origin + q[:3], r, qd[:3].copy(), e @ qd[3:])
+        if qdd is not None:
+            s.acceleration = qdd[:3].copy()
+            s.angular_acceleration = e @ qdd[3:] + edot @ qd[3:]
+        return s
+
+    def equations(self, q: np.ndarray, qd: np.ndarray, force: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(Mt, f) with Mt qdd = f: the generalized mass on the coordinates and the right-hand side."""
+        r, e, edot = rate_matrices(q, qd)
+        w = e @ qd[3:]
+        m = self.mass.mass
+        c = r @ self.mass.cm  # centre of mass from the reference point, global
+        inertia = r @ self._inertia_body @ r.T  # about the reference point, global
+        big = np.zeros((6, 6))
+        big[:3, :3] = m * np.eye(3)
+        big[:3, 3:] = -m * skew(c)
+        big[3:, :3] = m * skew(c)
+        big[3:, 3:] = inertia
+        big += self.added_mass
+        gyro = np.concatenate([m * cross(w, cross(w, c)), cross(w, inertia @ w)])
+        mt = big.copy()
+        mt[:, 3:] = big[:, 3:] @ e
+        return mt, force - gyro - big[:, 3:] @ (edot @ qd[3:])
+
+
+class BodySystem:
+    """All free bodies stacked: q, qd, qdd of length 6 n."""
+
+    def __init__(self, bodies: list[FreeBody], q0: np.ndarray, qd0: np.ndarray):
+        self.bodies = bodies
+        self.q, self.qd = q0.astype(float).copy(), qd0.astype(float).copy()
+        self.qdd = np.zeros_like(self.q)
+
+    def states(self, q, qd, qdd=None) -> list[BodyState]:
+        return [
+            b.state(q[6 * i : 6 * i + 6], qd[6 * i : 6 * i + 6], None if qdd is None else qdd[6 * i : 6 * i + 6])
+            for i, b in enumerate(self.bodies)
+        ]
+
+    def system(self, q, qd, forces: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+        n = 6 * len(self.bodies)
+        mt, f = np.zeros((n, n)), np.zeros(n)
+        for i, (b, force) in enumerate(zip(self.bodies, forces)):
+            s = slice(6 * i, 6 * i + 6)
+            mt[s, s], f[s] = b.equations(q[s], qd[s], force)
+        return mt, f
+
+
+class GeneralizedAlpha:
+    """Chung & Hulbert (1993) with force averaging; spectral radius rho_inf in [0, 1] sets the
+    high-frequency dissipation (1: none, second order either way). Newton iterations with an
+    iteration matrix from the mass and the backends' stiffness and damping estimates."""
+
+    def __init__(self, rho_inf: float = 0.8, tolerance: float = 1e-8, max_iter: int = 20):
+        self.am = (2 * rho_inf - 1) / (rho_inf + 1)
+        self.af = rho_inf / (rho_inf + 1)
+        self.gamma = 0.5 - self.am + self.af
+        self.beta = 0.25 * (1 - self.am + self.af) ** 2
+        self.tolerance, self.max_iter = tolerance, max_iter
+        self.iterations = 0
+        self._started = False
+        self._mt_f = None
+
+    def start(self, system: BodySystem, t: float, forces: ForceFunction) -> None:
+        f0 = forces(t, system.states(system.q, system.qd))
+        mt, f = system.system(system.q, system.qd, f0)
+        system.qdd = np.linalg.solve(mt, f)
+        self._mt_f = (mt, f)
+
+    def step(
+        self, system: BodySystem, t: float, h: float, forces: ForceFunction, stiffness: np.ndarray, damping: np.ndarray
+    ) -> None:
+        am, af, g, b = self.am, self.af, self.gamma, self.beta
+        q0, qd0, a0 = system.q, system.qd, system.qdd
+        mt0, f0 = self._mt_f
+        a = a0.copy()
+        self.iterations = 0
+        while self.iterations < self.max_iter:
+            self.iterations += 1
+            q = q0 + h * qd0 + h * h * ((0.5 - b) * a0 + b * a)
+            qd = qd0 + h * ((1 - g) * a0 + g * a)
+            mt, f = system.system(q, qd, forces(t + h, system.states(q, qd, a)))
+            residual = (1 - am) * mt @ a + am * mt0 @ a0 - (1 - af) * f - af * f0
+            jac = (1 - am) * mt + (1 - af) * (b * h * h * stiffness + g * h * damping)
+            delta = np.linalg.solve(jac, residual)
+            a = a - delta
+            if np.abs(delta).max() <= self.tolerance * max(np.abs(a).max(), 1e-3):
+                break  # the last evaluation, a hair from the answer, serves as the step's end state
+        system.q = q0 + h * qd0 + h * h * ((0.5 - b) * a0 + b * a)
+        system.qd = qd0 + h * ((1 - g) * a0 + g * a)
+        system.qdd = a
+        self._mt_f = (mt, f)
+
+
+class RungeKutta4:
+    """The classical explicit fourth-order scheme on (q, qd): the small-step reference."""
+
+    iterations = 4
+
+    def start(self, system: BodySystem, t: float, forces: ForceFunction) -> None:
+        system.qdd = self._accel(system, t, system.q, system.qd, forces)
+
+    @staticmethod
+    def _accel(system: BodySystem, t, q, qd, forces: ForceFunction) -> np.ndarray:
+        mt, f = system.system(q, qd, forces(t, system.states(q, qd)))
+        return np.linalg.solve(mt, f)
+
+    def step(
+        self, system: BodySystem, t: float, h: float, forces: ForceFunction, stiffness: np.ndarray, damping: np.ndarray
+    ) -> None:
+        q, v = system.q, system.qd
+        k1q, k1v = v, self._accel(system, t, q, v, forces)
+        k2q, k2v = v + 0.5 * h * k1v, self._accel(system, t + 0.5 * h, q + 0.5 * h * k1q, v + 0.5 * h * k1v, forces)
+        k3q, k3v = v + 0.5 * h * k2v, self._accel(system, t + 0.5 * h, q + 0.5 * h * k2q, v + 0.5 * h * k2v, forces)
+        k4q, k4v = v + h * k3v, self._accel(system, t + h, q + h * k3q, v + h * k3v, forces)
+        system.q = q + h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
+        system.qd = v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+        system.qdd = self._accel(system, t + h, system.q, system.qd, forces)

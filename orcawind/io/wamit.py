@@ -1,0 +1,160 @@
+"""WAMIT output files (.1, .3, .hst), redimensionalised as the WAMIT manual (ch. 4) defines:
+added mass rho L^k, damping rho omega L^k, hydrostatics rho g L^k', excitation rho g L^m per unit
+wave amplitude, with k = 3 + (number of rotational indices), k' = 2 + (that number), m = 2 for forces
+and 3 for moments. A period of -1 stands for zero frequency, 0 for infinite frequency."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import DeckError
+
+
+def _rows(path: Path, columns: tuple[int, ...], what: str) -> list[tuple[int, list[float]]]:
+    """(line number, numbers) of every non-blank line; each must hold one of the `columns` counts."""
+    try:
+        lines = path.read_text(errors="replace").splitlines()
+    except OSError as exc:
+        raise DeckError(str(path), f"cannot read the WAMIT {what} file: {exc.strerror}") from None
+    out = []
+    for number, line in enumerate(lines, 1):
+        tokens = line.split()
+        if not tokens:
+            continue
+        try:
+            values = [float(t.replace("D", "E").replace("d", "e")) for t in tokens]
+        except ValueError:
+            raise DeckError(
+                str(path), f"expected numbers in a WAMIT {what} file, got '{line.strip()}'", number
+            ) from None
+        if len(values) not in columns:
+            expected = " or ".join(str(c) for c in columns)
+            raise DeckError(str(path), f"expected {expected} columns, got {len(values)}: '{line.strip()}'", number)
+        if not np.all(np.isfinite(values)):
+            raise DeckError(str(path), f"non-finite value in '{line.strip()}'", number)
+        out.append((number, values))
+    if not out:
+        raise DeckError(str(path), f"empty WAMIT {what} file")
+    return out
+
+
+def _index(value: float, path: Path, line: int, count: int = 6) -> int:
+    i = int(value)
+    if i != value or not 1 <= i <= count:
+        raise DeckError(str(path), f"DOF index {value:g} outside 1..{count}", line)
+    return i - 1
+
+
+def _rotational(i: int) -> int:
+    return 1 if i % 6 >= 3 else 0
+
+
+@dataclass
+class Radiation:
+    """A(omega), B(omega) for 0 < omega < inf, and the zero- and infinite-frequency added mass."""
+
+    omega: np.ndarray  # rad/s, increasing
+    added_mass: np.ndarray  # (n, 6, 6) kg, kg m, kg m^2
+    damping: np.ndarray  # (n, 6, 6)
+    added_mass_zero: np.ndarray | None
+    added_mass_infinite: np.ndarray
+
+
+def read_radiation(path: Path, rho: float, ulen: float = 1.0) -> Radiation:
+    rows = _rows(path, (4, 5), "added-mass and damping (.1)")
+    scale = np.array([[ulen ** (3 + _rotational(i) + _rotational(j)) for j in range(6)] for i in range(6)])
+    zero = inf = None
+    by_period: dict[float, tuple[np.ndarray, np.ndarray]] = {}
+    for line, v in rows:
+        period, i, j = v[0], _index(v[1], path, line), _index(v[2], path, line)
+        if period == -1.0 or period == 0.0:
+            target = zero if period == -1.0 else inf
+            if target is None:
+                target = np.zeros((6, 6))
+                if period == -1.0:
+                    zero = target
+                else:
+                    inf = target
+            target[i, j] = v[3] * rho * scale[i, j]
+            continue
+        if period < 0 or len(v) != 5:
+            raise DeckError(
+                str(path), f"expected period > 0 with added mass and damping, got '{' '.join(map(str, v))}'", line
+            )
+        a, b = by_period.setdefault(period, (np.zeros((6, 6)), np.zeros((6, 6))))
+        omega = 2 * np.pi / period
+        a[i, j] = v[3] * rho * scale[i, j]
+        b[i, j] = v[4] * rho * omega * scale[i, j]
+    if inf is None:
+        raise DeckError(str(path), "no infinite-frequency rows (period 0): the Cummins equation needs A(inf)")
+    if len(by_period) < 2:
+        raise DeckError(str(path), "fewer than two finite frequencies")
+    periods = sorted(by_period, reverse=True)  # increasing frequency
+    return Radiation(
+        omega=np.array([2 * np.pi / p for p in periods]),
+        added_mass=np.array([by_period[p][0] for p in periods]),
+        damping=np.array([by_period[p][1] for p in periods]),
+        added_mass_zero=zero,
+        added_mass_infinite=inf,
+    )
+
+
+@dataclass
+class Excitation:
+    """X(omega, heading): complex force and moment per unit wave amplitude (N/m, N m/m)."""
+
+    omega: np.ndarray  # (n,) rad/s, increasing
+    heading: np.ndarray  # (m,) rad, increasing
+    force: np.ndarray  # (n, m, 6) complex
+
+    def at(self, omega: np.ndarray, heading: float) -> np.ndarray:
+        """(len(omega), 6) complex, linear in frequency and heading; zero outside the frequency range."""
+        h = np.degrees(heading)
+        deg = np.degrees(self.heading)
+        j = int(np.clip(np.searchsorted(deg, h) - 1, 0, len(deg) - 2)) if len(deg) > 1 else 0
+        if len(deg) > 1:
+            f = np.clip((h - deg[j]) / (deg[j + 1] - deg[j]), 0.0, 1.0)
+            table = (1 - f) * self.force[:, j, :] + f * self.force[:, j + 1, :]
+        else:
+            table = self.force[:, 0, :]
+        out = np.zeros((len(omega), 6), dtype=complex)
+        for k in range(6):
+            out[:, k] = np.interp(omega, self.omega, table[:, k].real, left=0.0, right=0.0) + 1j * np.interp(
+                omega, self.omega, table[:, k].imag, left=0.0, right=0.0
+            )
+        return out
+
+
+def read_excitation(path: Path, rho: float, g: float, ulen: float = 1.0) -> Excitation:
+    rows = _rows(path, (7,), "excitation (.3)")
+    table: dict[tuple[float, float], np.ndarray] = {}
+    for line, v in rows:
+        period, heading, i = v[0], v[1], _index(v[2], path, line)
+        if period <= 0:
+            continue  # zero/infinite-frequency rows carry no excitation
+        scale = rho * g * ulen ** (2 + _rotational(i))
+        table.setdefault((period, heading), np.zeros(6, dtype=complex))[i] = (v[5] + 1j * v[6]) * scale
+    periods = sorted({p for p, _ in table}, reverse=True)
+    headings = sorted({h for _, h in table})
+    force = np.zeros((len(periods), len(headings), 6), dtype=complex)
+    for a, p in enumerate(periods):
+        for b, h in enumerate(headings):
+            if (p, h) not in table:
+                raise DeckError(
+                    str(path),
+                    f"no excitation rows for period {p:g} s and heading {h:g} deg (the table must be complete)",
+                )
+            force[a, b] = table[p, h]
+    return Excitation(np.array([2 * np.pi / p for p in periods]), np.radians(headings), force)
+
+
+def read_hydrostatics(path: Path, rho: float, g: float, ulen: float = 1.0) -> np.ndarray:
+    rows = _rows(path, (3,), "hydrostatics (.hst)")
+    c = np.zeros((6, 6))
+    for line, v in rows:
+        i, j = _index(v[0], path, line), _index(v[1], path, line)
+        c[i, j] = v[2] * rho * g * ulen ** (2 + _rotational(i) + _rotational(j))
+    return c
