@@ -38,7 +38,7 @@ SIMULATION = {
     ),
 }
 ENVIRONMENT = {
-    "gravity": Option("number", 9.81, "gravitational acceleration (the IEA deck's value)", "m/s^2", positive=True),
+    "gravity": Option("number", 9.81, "gravitational acceleration (the IEA deck's value)", "m/s^2", minimum=0.0),
     "water_density": Option("number", 1025.0, "sea water density", "kg/m^3", positive=True),
     "water_depth": Option("number", 200.0, "water depth", "m", positive=True),
 }
@@ -118,6 +118,9 @@ BODY = {
         minimum=0.0,
     ),
     "initial": Option("vector", [0.0] * 6, "free: initial surge, sway, heave (m), roll, pitch, yaw (deg)", length=6),
+    "initial_velocity": Option(
+        "vector", [0.0] * 6, "free: initial velocity (m/s) and roll, pitch, yaw rates (deg/s)", length=6
+    ),
 }
 TURBINE = {
     "name": Option("string", doc="name used in output channels"),
@@ -158,7 +161,7 @@ class Body:
     motion: PrescribedMotion | None  # None: free
     hydro: Choice | None = None
     mass: MassProperties | None = None  # free bodies
-    initial: np.ndarray | None = None  # free bodies: initial DOFs (m, rad)
+    initial: np.ndarray | None = None  # free bodies: initial DOFs (m, rad) and their rates
 
 
 @dataclass
@@ -341,7 +344,7 @@ def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
                 raise CaseError(file, f"{prefix}.motion", "a free body has no prescribed motion")
             mass = _mass(b, file, prefix, path.parent)
             deg = np.array([1, 1, 1, np.pi / 180, np.pi / 180, np.pi / 180])
-            initial = np.array(b["initial"]) * deg
+            initial = np.concatenate([np.array(b["initial"]) * deg, np.array(b["initial_velocity"]) * deg])
         else:
             motion = _motion(raw.get("motion", {}), file, f"{prefix}.motion", origin)
         hydro = None

@@ -82,8 +82,9 @@ class Simulation:
                 if hasattr(backend, "added_mass"):
                     added = added + backend.added_mass().get(b.name, 0.0)
             free.append(FreeBody(b.name, b.position, b.mass, added))
-        q0 = np.concatenate([b.initial for b in self._free])
-        self.system = BodySystem(free, q0, np.zeros_like(q0))
+        q0 = np.concatenate([b.initial[:6] for b in self._free])
+        qd0 = np.concatenate([b.initial[6:] for b in self._free])
+        self.system = BodySystem(free, q0, qd0)
         if case.integrator == "rk4":
             self.integrator = RungeKutta4()
         else:

@@ -32,6 +32,9 @@ OPTIONS = {
     ),
     "excitation": Option("bool", True, "first-order wave excitation"),
     "additional_damping": Option("bool", True, "HydroDyn's AddBLin and AddBQuad (the deck's viscous damping)"),
+    "extra_damping": Option(
+        "vector", [0.0] * 6, "diagonal linear damping added on top (N s/m, N m s/rad)", length=6, minimum=0.0
+    ),
     "extra_stiffness": Option(
         "vector",
         [0.0] * 6,
@@ -90,7 +93,9 @@ class Cummins:
         self.preload = np.array([float(hd.lines[hd._find("AddF0") + k].split()[0]) for k in range(6)])
         self.hydrostatics = self.hydrostatics + matrix_after(hd, "AddCLin")
         damping = opts["additional_damping"]
-        self.linear_damping = matrix_after(hd, "AddBLin") if damping else np.zeros((6, 6))
+        self.linear_damping = (matrix_after(hd, "AddBLin") if damping else np.zeros((6, 6))) + np.diag(
+            opts["extra_damping"]
+        )
         self.quadratic_damping = matrix_after(hd, "AddBQuad") if damping else np.zeros((6, 6))
         self.origin = case.body(ctx.name).position
         # Radiation memory on the host's step.

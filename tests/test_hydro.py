@@ -1,0 +1,241 @@
+"""The floating platform: Cummins hydrodynamics from WAMIT data and the host's rigid-body solvers,
+against the frequency-domain solution of the same data, statics and conservation laws."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from casebuild import run_case
+
+from orcawind.errors import DeckError
+from orcawind.io.data import rosco_deck
+from orcawind.io.openfast import structure_mass
+from orcawind.io.wamit import read_excitation, read_hydrostatics, read_radiation
+
+DECK = "IEA-15-240-RWT-UMaineSemi"
+RHO, G = 1025.0, 9.81
+VOLUME = 20206.34889  # m^3, HydroDyn PtfmVol0 of the deck
+STIFFNESS = [6.6e4, 6.6e4, 0.0, 0.0, 0.0, 9.2e7]  # the decay example's mooring stand-in
+HYDRO = Path(str(rosco_deck(DECK))).parent / "HydroData" / DECK
+
+
+def platform_case(initial="[0, 0, 0, 0, 0, 0]", extra="", waves='kind = "still"', tmax=300.0, sim=""):
+    return f"""
+[simulation]
+tmax = {tmax}
+dt_global = 0.2
+{sim}
+[environment]
+gravity = {G}
+water_density = {RHO}
+[environment.waves]
+{waves}
+
+[[bodies]]
+name = "platform"
+dynamics = "free"
+structure = "rosco:{DECK}"
+initial = {initial}
+[bodies.hydro]
+backend = "cummins"
+extra_stiffness = {STIFFNESS}
+{extra}
+"""
+
+
+@pytest.fixture(scope="module")
+def frequency_domain():
+    """M, C, A(w), B(w), X(w) of the platform with the turbine, at rest: the linear model in the
+    frequency domain, built here from the WAMIT files and the structure's mass independently of the
+    time-domain code."""
+    mass = structure_mass(rosco_deck(DECK))
+    m, c = mass.mass, mass.cm
+    rigid = np.zeros((6, 6))
+    rigid[:3, :3] = m * np.eye(3)
+    cx = np.array([[0, -c[2], c[1]], [c[2], 0, -c[0]], [-c[1], c[0], 0]])
+    rigid[:3, 3:], rigid[3:, :3] = -m * cx, m * cx
+    rigid[3:, 3:] = mass.about(np.zeros(3))
+    stiffness = read_hydrostatics(HYDRO.with_suffix(".hst"), RHO, G) + np.diag(STIFFNESS)
+    # weight at the centre of mass: restoring in roll and pitch, -m g z_c, and coupling to yaw
+    stiffness[3, 3] += -m * G * c[2]
+    stiffness[4, 4] += -m * G * c[2]
+    radiation = read_radiation(HYDRO.with_suffix(".1"), RHO)
+    excitation = read_excitation(HYDRO.with_suffix(".3"), RHO, G)
+    return mass, rigid, stiffness, radiation, excitation
+
+
+def interp_matrix(omega, table_omega, table):
+    return np.array([[np.interp(omega, table_omega, table[:, i, j]) for j in range(6)] for i in range(6)])
+
+
+def natural_period(fd, dof):
+    """Undamped natural period of the mode dominated by `dof`: eig(C, M + A(w)) iterated on w."""
+    _, rigid, stiffness, rad, _ = fd
+    omega = 0.3
+    for _ in range(50):
+        added = interp_matrix(omega, rad.omega, rad.added_mass)
+        values, vectors = np.linalg.eig(np.linalg.solve(rigid + added, stiffness))
+        k = np.argmax(np.abs(vectors[dof, :]) / np.linalg.norm(vectors, axis=0))
+        omega = np.sqrt(values[k].real)
+    return 2 * np.pi / omega
+
+
+def crossings_period(t, x):
+    """Mean period between up-crossings of x about its final mean."""
+    x = x - x[t > t[-1] - 100].mean()
+    i = np.where((x[:-1] < 0) & (x[1:] >= 0))[0]
+    times = t[i] - x[i] * (t[i + 1] - t[i]) / (x[i + 1] - x[i])
+    return np.diff(times[:4]).mean()
+
+
+def static_equilibrium(mass, stiffness):
+    """q with C q = buoyancy - weight (and the weight's moment about the reference point)."""
+    m = mass.mass
+    load = np.array([0, 0, RHO * G * VOLUME - m * G, 0, m * G * mass.cm[0], 0.0])
+    return np.linalg.solve(stiffness + np.diag([1e-9] * 6), load)
+
+
+def test_static_equilibrium_from_mass_and_buoyancy(tmp_path, frequency_domain):
+    """From rest at the undisplaced position the platform settles where C q = buoyancy - weight
+    (linear damping added to settle sooner: it does not move the equilibrium)."""
+    mass, _, stiffness, _, _ = frequency_domain
+    result = run_case(tmp_path, platform_case(tmax=600.0, extra=f"extra_damping = {DAMPING}"))
+    q = static_equilibrium(mass, stiffness)
+    late = result["Time"] > 400
+    assert abs(result["PtfmHeave"][late].mean() - q[2]) < 0.005 * abs(q[2])
+    assert abs(np.radians(result["PtfmPitch"][late].mean()) - q[4]) < 0.005 * abs(q[4])
+    assert abs(q[2] - 1.0) < 0.1  # m: a lighter turbine-and-hull than its displacement, without mooring
+
+
+@pytest.mark.parametrize("dof, initial", [(2, "[0, 0, 2.0, 0, 0, 0]"), (4, "[0, 0, 0, 0, 5.0, 0]")])
+def test_decay_period_matches_the_eigenvalue(tmp_path, frequency_domain, dof, initial):
+    """Heave and pitch free decays: the period within 2 % of the undamped one from (M + A(w_n), C)."""
+    name = {2: "PtfmHeave", 4: "PtfmPitch"}[dof]
+    result = run_case(tmp_path, platform_case(initial))
+    measured = crossings_period(result["Time"], result[name])
+    expected = natural_period(frequency_domain, dof)
+    assert abs(measured / expected - 1) < 0.02, (measured, expected)
+
+
+RAO_PERIODS = [5.0, 6.5, 8.0, 10.0, 12.0, 15.0, 18.0, 25.0]
+DAMPING = [8e5, 8e5, 1.4e6, 1.2e9, 1.2e9, 5e8]  # linear, a few % of critical, so transients die out
+
+
+@pytest.mark.parametrize("period", RAO_PERIODS)
+def test_linear_rao(tmp_path, frequency_domain, period):
+    """Small regular waves: the steady heave and pitch amplitudes within 2 % of the frequency-domain RAO."""
+    mass, rigid, stiffness, rad, exc = frequency_domain
+    amplitude = 0.1
+    rest = static_equilibrium(mass, stiffness)  # start there: no static transient to outlast
+    initial = [0, 0, rest[2], 0, np.degrees(rest[4]), 0]
+    case = platform_case(
+        initial="[" + ", ".join(f"{float(v):.9g}" for v in initial) + "]",
+        extra=f"additional_damping = false\nextra_damping = {DAMPING}",
+        waves=f'kind = "regular"\nheight = {2 * amplitude}\nperiod = {period}',
+        tmax=400.0 + 3 * period,
+    )
+    result = run_case(tmp_path, case)
+    omega = 2 * np.pi / period
+    impedance = (
+        -(omega**2) * (rigid + interp_matrix(omega, rad.omega, rad.added_mass))
+        + 1j * omega * (interp_matrix(omega, rad.omega, rad.damping) + np.diag(DAMPING))
+        + stiffness
+    )
+    response = np.linalg.solve(impedance, exc.at(np.array([omega]), 0.0)[0] * amplitude)
+    t = result["Time"]
+    window = t >= t[-1] - 3 * period
+    basis = np.column_stack([np.cos(omega * t[window]), np.sin(omega * t[window]), np.ones(window.sum())])
+    for dof, name, scale in ((2, "PtfmHeave", 1.0), (4, "PtfmPitch", np.pi / 180)):
+        coef = np.linalg.lstsq(basis, result[name][window] * scale, rcond=None)[0]
+        assert abs(np.hypot(*coef[:2]) / abs(response[dof]) - 1) < 0.02, (name, np.hypot(*coef[:2]), abs(response[dof]))
+
+
+def step_size_case(tmax, integrator, dt):
+    waves = 'kind = "jonswap"\nhs = 6.0\ntp = 10.0\ngamma = 1.0\nseed = 3'
+    sim = f'integrator = "{integrator}"'
+    return platform_case(waves=waves, tmax=tmax, sim=sim).replace("dt_global = 0.2", f"dt_global = {dt}")
+
+
+def compare_step_sizes(tmp_path, tmax):
+    implicit = run_case(tmp_path, step_size_case(tmax, "generalized-alpha", 0.2))
+    explicit = run_case(tmp_path, step_size_case(tmax, "rk4", 0.02))
+    for name in ("PtfmSurge", "PtfmHeave", "PtfmPitch"):
+        a, b = implicit[name][implicit["Time"] > 100], explicit[name][explicit["Time"] > 100]
+        assert abs(a.std() / b.std() - 1) < 0.02, (name, a.std(), b.std())
+        assert abs(np.abs(a - b.mean()).max() / np.abs(b - b.mean()).max() - 1) < 0.05, name
+
+
+def test_large_step_implicit_agrees_with_small_step_explicit(tmp_path):
+    """JONSWAP Hs 6 m, Tp 10 s: generalized-alpha at 0.2 s against RK4 at 0.02 s (400 s here)."""
+    compare_step_sizes(tmp_path, 400.0)
+
+
+@pytest.mark.slow
+def test_large_step_implicit_agrees_with_small_step_explicit_1200s(tmp_path):
+    compare_step_sizes(tmp_path, 1200.0)
+
+
+def test_torque_free_body_keeps_its_angular_momentum(tmp_path):
+    """No gravity, no hydro: a tumbling asymmetric body keeps its angular momentum and energy through
+    large rotations (RK4 at small steps): the Euler-angle kinematics take no small-angle shortcut."""
+    case = """
+[simulation]
+tmax = 20.0
+dt_global = 0.005
+dt_turbine = 0.005
+integrator = "rk4"
+[environment]
+gravity = 0.0
+[[bodies]]
+name = "top"
+dynamics = "free"
+mass = 1000.0
+inertia = [1000.0, 2000.0, 3000.0]
+initial = [0, 0, 0, 10.0, -20.0, 30.0]
+initial_velocity = [0, 0, 0, 20.0, 60.0, 30.0]
+"""
+    r = run_case(tmp_path, case)
+    from orcawind.bodies import euler_to_matrix
+
+    inertia = np.diag([1000.0, 2000.0, 3000.0])
+    momentum, energy = [], []
+    for k in range(0, len(r["Time"]), 200):
+        rot = euler_to_matrix(*np.radians([r["PtfmRoll"][k], r["PtfmPitch"][k], r["PtfmYaw"][k]]))
+        w = np.radians([r["PtfmRVxi"][k], r["PtfmRVyi"][k], r["PtfmRVzi"][k]])
+        big = rot @ inertia @ rot.T
+        momentum.append(big @ w)
+        energy.append(0.5 * w @ big @ w)
+    momentum, energy = np.array(momentum), np.array(energy)
+    assert np.ptp(np.radians(r["PtfmYaw"])) > 1.0  # it really turns
+    assert np.abs(momentum - momentum[0]).max() < 1e-6 * np.linalg.norm(momentum[0])
+    assert np.ptp(energy) < 1e-6 * energy[0]
+
+
+@pytest.mark.parametrize(
+    "suffix, edit, expected",
+    [
+        (
+            ".1",
+            lambda s: "\n".join(line for line in s.splitlines() if not line.split()[0].startswith("0.0")),
+            "no infinite-frequency rows",
+        ),
+        (".1", lambda s: s.replace("1.233416E+04", "1.2x3416E+04", 1), r"\.1:1: expected numbers"),
+        (".1", lambda s: s.replace("     1     1  1.233416E+04", "     1     1", 1), "expected 4 or 5 columns"),
+        (".1", lambda s: s.replace("     1     1  1.233416E+04", "     9     1  1.233416E+04", 1), "DOF index 9"),
+        (".3", lambda s: "\n".join(s.splitlines()[:-7]), "no excitation rows for period"),
+        (".hst", lambda s: s.replace("4.430486E+02", "nan"), "non-finite"),
+        (".hst", lambda s: "", "empty WAMIT"),
+    ],
+)
+def test_malformed_wamit_files(tmp_path, suffix, edit, expected):
+    text = HYDRO.with_suffix(suffix).read_text()
+    path = tmp_path / f"bad{suffix}"
+    path.write_text(edit(text))
+    reader = {
+        ".1": lambda p: read_radiation(p, RHO),
+        ".3": lambda p: read_excitation(p, RHO, G),
+        ".hst": lambda p: read_hydrostatics(p, RHO, G),
+    }[suffix]
+    with pytest.raises(DeckError, match=expected) as exc:
+        reader(path)
+    assert str(path) in str(exc.value)
