@@ -113,6 +113,16 @@ class Cummins:
             if excitation is not None and len(waves.omega)
             else np.zeros((0, 6), complex)
         )
+        # The excitation on the half-step grid the integrators ask for, computed once.
+        self._grid = 0.5 * self.h
+        times = np.arange(0.0, case.tmax + 2 * self.h, self._grid)
+        self._exc_table = (
+            np.concatenate(
+                [self._excitation_direct(chunk) for chunk in np.array_split(times, max(1, len(times) // 500))]
+            )
+            if len(self.wave_force)
+            else np.zeros((len(times), 6))
+        )
         self._past = np.zeros(6)
         self._load = np.zeros(6)
         self._time = 0.0
@@ -171,9 +181,17 @@ class Cummins:
         return np.concatenate([state.velocity, state.angular_velocity])
 
     def _excitation(self, t: float) -> np.ndarray:
+        k = t / self._grid
+        i = int(round(k))
+        if abs(k - i) < 1e-6 and i < len(self._exc_table):
+            return self._exc_table[i]
+        return self._excitation_direct(np.array([t]))[0]
+
+    def _excitation_direct(self, times: np.ndarray) -> np.ndarray:
+        """sum over the components of Re(X a e^{i (omega t + phase)}), (len(times), 6)."""
         if not len(self.wave_force):
-            return np.zeros(6)
-        return (self.wave_force * np.exp(1j * self.waves.omega * t)[:, None]).real.sum(axis=0)
+            return np.zeros((len(times), 6))
+        return (np.exp(1j * np.outer(times, self.waves.omega)) @ self.wave_force).real
 
 
 @hookimpl
