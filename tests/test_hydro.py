@@ -239,3 +239,41 @@ def test_malformed_wamit_files(tmp_path, suffix, edit, expected):
     with pytest.raises(DeckError, match=expected) as exc:
         reader(path)
     assert str(path) in str(exc.value)
+
+
+def test_mean_drift_offsets_the_platform(tmp_path, frequency_domain):
+    """A regular wave (H 4 m, T 8 s) pushes the platform downwave by a^2 T_11(omega) / K_surge, with T_11 the
+    mean-drift coefficient on the diagonal of the deck's QTF (.12d)."""
+    from orcawind.io.wamit import read_qtf_diagonal
+
+    mass, _, stiffness, _, _ = frequency_domain
+    rest = static_equilibrium(mass, stiffness)
+    initial = "[" + ", ".join(f"{float(v):.9g}" for v in [0, 0, rest[2], 0, np.degrees(rest[4]), 0]) + "]"
+    case = platform_case(
+        initial=initial,
+        extra=f"extra_damping = {DAMPING}",
+        waves='kind = "regular"\nheight = 4.0\nperiod = 8.0',
+        tmax=900.0,
+    )
+    result = run_case(tmp_path, case)
+    omega, t = read_qtf_diagonal(HYDRO.with_suffix(".12d"), RHO, G)
+    expected = 2.0**2 * np.interp(2 * np.pi / 8.0, omega, t[:, 0]) / STIFFNESS[0]
+    late = result["Time"] > 600
+    assert abs(result["PtfmSurge"][late].mean() / expected - 1) < 0.02
+    no_drift = run_case(tmp_path, case.replace("extra_damping", 'drift = "none"\nextra_damping'))
+    assert abs(no_drift["PtfmSurge"][late].mean()) < 0.02 * expected
+
+
+def test_wave_record_is_reproduced(tmp_path):
+    """An elevation record (OpenFAST's caseB_dev sea) becomes components that give the record back."""
+    from conftest import REFERENCE
+
+    from orcawind.environment.waves import from_record
+
+    record = np.loadtxt(REFERENCE / "caseB_dev_wave.txt", comments="#")
+    sea = from_record(REFERENCE / "caseB_dev_wave.txt", omega_max=np.pi / 0.05)
+    t = record[:2000, 0]
+    assert np.allclose(sea.elevation(t), record[:2000, 1], atol=1e-4 * np.abs(record[:, 1]).max())
+    band = from_record(REFERENCE / "caseB_dev_wave.txt")  # the default band, to 4 rad/s
+    hs = 4 * np.sqrt(0.5 * np.sum(band.amplitude**2))
+    assert abs(hs / 2.0 - 1) < 0.1  # the case's Hs of 2.0 m, to sampling variability

@@ -158,3 +158,23 @@ def read_hydrostatics(path: Path, rho: float, g: float, ulen: float = 1.0) -> np
         i, j = _index(v[0], path, line), _index(v[1], path, line)
         c[i, j] = v[2] * rho * g * ulen ** (2 + _rotational(i) + _rotational(j))
     return c
+
+
+def read_qtf_diagonal(
+    path: Path, rho: float, g: float, ulen: float = 1.0, heading: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """The mean-drift coefficients T_ii (omega, 6), real, per unit amplitude squared (N/m^2, N m/m^2),
+    from the diagonal (equal periods, both headings `heading` deg) of a difference-frequency QTF file
+    (.12d: PER1 PER2 BETA1 BETA2 I MOD PHA RE IM; second-order forces scale as rho g L^m, m = 1 for
+    forces, 2 for moments)."""
+    rows = _rows(path, (9,), "second-order (QTF)")
+    diagonal: dict[float, np.ndarray] = {}
+    for line, v in rows:
+        if v[0] != v[1] or v[2] != heading or v[3] != heading or v[0] <= 0:
+            continue
+        i = _index(v[4], path, line)
+        diagonal.setdefault(v[0], np.zeros(6))[i] = v[7] * rho * g * ulen ** (1 + _rotational(i))
+    if len(diagonal) < 2:
+        raise DeckError(str(path), f"fewer than two diagonal (equal-period) rows at heading {heading:g} deg")
+    periods = sorted(diagonal, reverse=True)
+    return np.array([2 * np.pi / p for p in periods]), np.array([diagonal[p] for p in periods])

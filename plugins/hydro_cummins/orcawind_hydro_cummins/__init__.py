@@ -17,7 +17,7 @@ import numpy as np
 from orcawind.bodies import BodyState
 from orcawind.io.data import resolve
 from orcawind.io.openfast import DeckFile
-from orcawind.io.wamit import read_excitation, read_hydrostatics, read_radiation
+from orcawind.io.wamit import read_excitation, read_hydrostatics, read_qtf_diagonal, read_radiation
 from orcawind.plugins import BackendContext, BackendSpec, hookimpl
 from orcawind.schema import Option
 
@@ -31,6 +31,14 @@ OPTIONS = {
         "number", None, "length of the radiation kernel; default HydroDyn's RdtnTMax", "s", positive=True
     ),
     "excitation": Option("bool", True, "first-order wave excitation"),
+    "drift": Option(
+        "string",
+        "deck",
+        "second-order drift: `newman` (mean and slow drift, Newman's approximation "
+        "from the QTF diagonal), `none`, or `deck` (newman when HydroDyn's MnDrift, NewmanApp or DiffQTF "
+        "names a QTF file)",
+        choices=("deck", "newman", "none"),
+    ),
     "additional_damping": Option("bool", True, "HydroDyn's AddBLin and AddBQuad (the deck's viscous damping)"),
     "extra_damping": Option(
         "vector", [0.0] * 6, "diagonal linear damping added on top (N s/m, N m s/rad)", length=6, minimum=0.0
@@ -113,6 +121,7 @@ class Cummins:
             if excitation is not None and len(waves.omega)
             else np.zeros((0, 6), complex)
         )
+        self.drift = self._drift_amplitudes(opts["drift"], hd, root, rho, g, ulen)
         # The excitation on the half-step grid the integrators ask for, computed once.
         self._grid = 0.5 * self.h
         times = np.arange(0.0, case.tmax + 2 * self.h, self._grid)
@@ -120,7 +129,7 @@ class Cummins:
             np.concatenate(
                 [self._excitation_direct(chunk) for chunk in np.array_split(times, max(1, len(times) // 500))]
             )
-            if len(self.wave_force)
+            if len(self.waves.omega)
             else np.zeros((len(times), 6))
         )
         self._past = np.zeros(6)
@@ -188,10 +197,35 @@ class Cummins:
         return self._excitation_direct(np.array([t]))[0]
 
     def _excitation_direct(self, times: np.ndarray) -> np.ndarray:
-        """sum over the components of Re(X a e^{i (omega t + phase)}), (len(times), 6)."""
-        if not len(self.wave_force):
+        """First order, sum of Re(X a e^{i (omega t + phase)}), plus the Newman drift Re(Z1 conj(Z2)) with
+        Z1 = sum a sqrt|T_ii| e^{i (omega t + phase)} and Z2 the same with the sign of T_ii: its i = j terms
+        are the mean drift a^2 T_ii, the others Newman's slow drift. (len(times), 6)."""
+        if not len(self.waves.omega):
             return np.zeros((len(times), 6))
-        return (np.exp(1j * np.outer(times, self.waves.omega)) @ self.wave_force).real
+        phasors = np.exp(1j * np.outer(times, self.waves.omega))
+        out = (phasors @ self.wave_force).real if len(self.wave_force) else np.zeros((len(times), 6))
+        if self.drift is not None:
+            root, signed = self.drift
+            out += (phasors @ root * np.conj(phasors @ signed)).real
+        return out
+
+    def _drift_amplitudes(self, mode: str, hd: DeckFile, root: Path, rho: float, g: float, ulen: float):
+        """(a sqrt|T_ii| e^{i phase}, the same times sign T_ii) per component and DOF, or None."""
+        suffix = None
+        if mode in ("deck", "newman"):
+            for key in ("MnDrift", "NewmanApp", "DiffQTF"):
+                number = int(hd.number(key))
+                if number:
+                    suffix = f".{number}d" if number in (10, 11, 12) else f".{number}"
+                    break
+            if suffix is None and mode == "newman":
+                suffix = ".12d"
+        if suffix is None or not len(self.waves.omega):
+            return None
+        omega, t = read_qtf_diagonal(root.with_suffix(suffix), rho, g, ulen, np.degrees(self.waves.direction))
+        tii = np.stack([np.interp(self.waves.omega, omega, t[:, k], left=0.0, right=0.0) for k in range(6)], axis=1)
+        amplitude = self.waves.complex_amplitudes()[:, None] * np.sqrt(np.abs(tii))
+        return amplitude, amplitude * np.sign(tii)
 
 
 @hookimpl
