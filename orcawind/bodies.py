@@ -90,6 +90,7 @@ class BodyState:
     angular_velocity: np.ndarray = field(default_factory=lambda: np.zeros(3))
     acceleration: np.ndarray = field(default_factory=lambda: np.zeros(3))
     angular_acceleration: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    euler: np.ndarray | None = None  # roll, pitch, yaw when known (saves recovering them from R)
 
     def point(self, r_body: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Position, velocity and acceleration of a point fixed in the body (body-frame offset r_body)."""
@@ -101,7 +102,8 @@ class BodyState:
 
     def dofs(self, origin: np.ndarray) -> np.ndarray:
         """OpenFAST platform DOFs: displacement from `origin` (m) and roll, pitch, yaw (rad)."""
-        return np.concatenate([self.position - origin, matrix_to_euler(self.orientation)])
+        angles = self.euler if self.euler is not None else matrix_to_euler(self.orientation)
+        return np.concatenate([self.position - origin, angles])
 
 
 @dataclass

@@ -48,10 +48,10 @@ def rate_matrices(q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray
     e_roll = r[:, 0]
     e_pitch = np.array([-sy, cy, 0.0])
     e_yaw = np.array([0.0, 0.0, 1.0])
-    e = np.column_stack((e_roll, e_pitch, e_yaw))
+    e = np.array([e_roll, e_pitch, e_yaw]).T
     w_yaw = qd[5] * e_yaw
     w_yaw_pitch = w_yaw + qd[4] * e_pitch
-    edot = np.column_stack((cross(w_yaw_pitch, e_roll), cross(w_yaw, e_pitch), np.zeros(3)))
+    edot = np.array([cross(w_yaw_pitch, e_roll), cross(w_yaw, e_pitch), np.zeros(3)]).T
     return r, e, edot
 
 
@@ -67,17 +67,17 @@ class FreeBody:
     def __post_init__(self):
         self._inertia_body = self.mass.about(np.zeros(3))
 
-    def state(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray | None = None) -> BodyState:
-        r, e, edot = rate_matrices(q, qd)
-        s = BodyState(self.origin + q[:3], r, qd[:3].copy(), e @ qd[3:])
+    def state(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray | None = None, kin=None) -> BodyState:
+        r, e, edot = kin if kin is not None else rate_matrices(q, qd)
+        s = BodyState(self.origin + q[:3], r, qd[:3].copy(), e @ qd[3:], euler=q[3:])
         if qdd is not None:
             s.acceleration = qdd[:3].copy()
             s.angular_acceleration = e @ qdd[3:] + edot @ qd[3:]
         return s
 
-    def equations(self, q: np.ndarray, qd: np.ndarray, force: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def equations(self, q: np.ndarray, qd: np.ndarray, force: np.ndarray, kin=None) -> tuple[np.ndarray, np.ndarray]:
         """(Mt, f) with Mt qdd = f: the generalized mass on the coordinates and the right-hand side."""
-        r, e, edot = rate_matrices(q, qd)
+        r, e, edot = kin if kin is not None else rate_matrices(q, qd)
         w = e @ qd[3:]
         m = self.mass.mass
         c = r @ self.mass.cm  # centre of mass from the reference point, global
@@ -102,18 +102,26 @@ class BodySystem:
         self.q, self.qd = q0.astype(float).copy(), qd0.astype(float).copy()
         self.qdd = np.zeros_like(self.q)
 
-    def states(self, q, qd, qdd=None) -> list[BodyState]:
+    def kinematics(self, q, qd) -> list:
+        """R, E and dE/dt of every body, shared by `states` and `system` within an iteration."""
+        return [rate_matrices(q[6 * i : 6 * i + 6], qd[6 * i : 6 * i + 6]) for i in range(len(self.bodies))]
+
+    def states(self, q, qd, qdd=None, kin=None) -> list[BodyState]:
+        kin = kin or [None] * len(self.bodies)
         return [
-            b.state(q[6 * i : 6 * i + 6], qd[6 * i : 6 * i + 6], None if qdd is None else qdd[6 * i : 6 * i + 6])
+            b.state(
+                q[6 * i : 6 * i + 6], qd[6 * i : 6 * i + 6], None if qdd is None else qdd[6 * i : 6 * i + 6], kin[i]
+            )
             for i, b in enumerate(self.bodies)
         ]
 
-    def system(self, q, qd, forces: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    def system(self, q, qd, forces: list[np.ndarray], kin=None) -> tuple[np.ndarray, np.ndarray]:
         n = 6 * len(self.bodies)
+        kin = kin or [None] * len(self.bodies)
         mt, f = np.zeros((n, n)), np.zeros(n)
         for i, (b, force) in enumerate(zip(self.bodies, forces)):
             s = slice(6 * i, 6 * i + 6)
-            mt[s, s], f[s] = b.equations(q[s], qd[s], force)
+            mt[s, s], f[s] = b.equations(q[s], qd[s], force, kin[i])
         return mt, f
 
 
@@ -150,7 +158,8 @@ class GeneralizedAlpha:
             self.iterations += 1
             q = q0 + h * qd0 + h * h * ((0.5 - b) * a0 + b * a)
             qd = qd0 + h * ((1 - g) * a0 + g * a)
-            mt, f = system.system(q, qd, forces(t + h, system.states(q, qd, a)))
+            kin = system.kinematics(q, qd)  # trial states carry no accelerations: forces do not use them
+            mt, f = system.system(q, qd, forces(t + h, system.states(q, qd, None, kin)), kin)
             residual = (1 - am) * mt @ a + am * mt0 @ a0 - (1 - af) * f - af * f0
             jac = (1 - am) * mt + (1 - af) * (b * h * h * stiffness + g * h * damping)
             delta = np.linalg.solve(jac, residual)
@@ -173,7 +182,8 @@ class RungeKutta4:
 
     @staticmethod
     def _accel(system: BodySystem, t, q, qd, forces: ForceFunction) -> np.ndarray:
-        mt, f = system.system(q, qd, forces(t, system.states(q, qd)))
+        kin = system.kinematics(q, qd)
+        mt, f = system.system(q, qd, forces(t, system.states(q, qd, None, kin)), kin)
         return np.linalg.solve(mt, f)
 
     def step(

@@ -125,13 +125,7 @@ class Cummins:
         # The excitation on the half-step grid the integrators ask for, computed once.
         self._grid = 0.5 * self.h
         times = np.arange(0.0, case.tmax + 2 * self.h, self._grid)
-        self._exc_table = (
-            np.concatenate(
-                [self._excitation_direct(chunk) for chunk in np.array_split(times, max(1, len(times) // 500))]
-            )
-            if len(self.waves.omega)
-            else np.zeros((len(times), 6))
-        )
+        self._exc_table = self._excitation_grid(len(times))
         self._past = np.zeros(6)
         self._load = np.zeros(6)
         self._time = 0.0
@@ -208,6 +202,31 @@ class Cummins:
             root, signed = self.drift
             out += (phasors @ root * np.conj(phasors @ signed)).real
         return out
+
+    def _excitation_grid(self, count: int) -> np.ndarray:
+        """The excitation at t = 0, grid, 2 grid, ...: by inverse FFT when the components sit on a
+        frequency comb d_omega k whose period 2 pi / d_omega is a whole number of grid steps (JONSWAP
+        and records do), else summed directly."""
+        omega = self.waves.omega
+        if not len(omega):
+            return np.zeros((count, 6))
+        d_omega = np.min(np.diff(omega)) if len(omega) > 1 else omega[0]
+        k = omega / d_omega
+        n = 2 * np.pi / (d_omega * self._grid)
+        if np.allclose(k, np.round(k), atol=1e-6) and abs(n - round(n)) < 1e-6:
+            n, k = int(round(n)), np.round(k).astype(int)
+
+            def series(coefficients: np.ndarray) -> np.ndarray:  # sum_k c_k e^{i omega_k t_j}, complex
+                spectrum = np.zeros((n, 6), complex)
+                np.add.at(spectrum, k % n, coefficients)
+                return (n * np.fft.ifft(spectrum, axis=0))[np.arange(count) % n]  # the sea repeats after n steps
+
+            out = series(self.wave_force).real if len(self.wave_force) else np.zeros((count, 6))
+            if self.drift is not None:
+                out += (series(self.drift[0]) * np.conj(series(self.drift[1]))).real
+            return out
+        times = self._grid * np.arange(count)
+        return np.concatenate([self._excitation_direct(c) for c in np.array_split(times, max(1, count // 500))])
 
     def _drift_amplitudes(self, mode: str, hd: DeckFile, root: Path, rho: float, g: float, ulen: float):
         """(a sqrt|T_ii| e^{i phase}, the same times sign T_ii) per component and DOF, or None."""
