@@ -37,6 +37,17 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   target_compile_options(fast PRIVATE -O3)
 endif()
 
+# C tests of the ABI (for the sanitizer builds in CI): cmake -DLIBFAST_TESTS=ON -DLIBFAST_TEST_MODEL=file
+option(LIBFAST_TESTS "build the C ABI tests" OFF)
+if(LIBFAST_TESTS)
+  enable_language(C)
+  enable_testing()
+  add_executable(test_abi tests/test_abi.c)
+  target_link_libraries(test_abi PRIVATE fast m)
+  target_compile_options(test_abi PRIVATE -Wall -Wextra -pedantic)
+  add_test(NAME abi COMMAND test_abi ${LIBFAST_TEST_MODEL})
+endif()
+
 if(SKBUILD)
   install(TARGETS fast LIBRARY DESTINATION orcawind/_lib)
   install(FILES include/libfast.h DESTINATION orcawind/_lib/include)

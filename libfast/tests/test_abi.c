@@ -1,0 +1,86 @@
+/*
+ * libfast's ABI from C, for the sanitizer builds: misuse must return status codes (never crash or
+ * touch memory it should not), and a normal run must give finite loads. The model file is the first
+ * argument (written by `orcawind export-turbine`).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "libfast.h"
+
+static int failures = 0;
+
+#define EXPECT(cond)                                                   \
+    do {                                                               \
+        if (!(cond)) {                                                 \
+            fprintf(stderr, "%s:%d: failed: %s\n", __FILE__, __LINE__, #cond); \
+            ++failures;                                                \
+        }                                                              \
+    } while (0)
+
+static void identity(double *k) {
+    memset(k, 0, LF_KIN_SIZE * sizeof(double));
+    k[2] = 15.0;
+    k[3] = k[7] = k[11] = 1.0;
+}
+
+int main(int argc, char **argv) {
+    char error[512];
+    lf_turbine *t = NULL;
+    const char *bad = "orcawind-turbine 1\nnum_blades 3\ntip_radius -1\nend\n";
+
+    if (argc < 2) {
+        fprintf(stderr, "usage: %s MODEL\n", argv[0]);
+        return 2;
+    }
+    /* misuse without an instance */
+    EXPECT(lf_create(NULL, 0, &t, error, sizeof error) == LF_ERR_NULL && t == NULL);
+    EXPECT(lf_create(bad, strlen(bad), &t, error, sizeof error) == LF_ERR_MODEL && t == NULL);
+    EXPECT(strstr(error, "line") != NULL);
+    EXPECT(lf_create(bad, strlen(bad), &t, error, 4) == LF_ERR_MODEL);  /* a short buffer is truncated */
+    EXPECT(strlen(error) == 3);
+    EXPECT(lf_create_from_file("/nonexistent/model", &t, error, sizeof error) == LF_ERR_IO);
+    EXPECT(lf_step(NULL, 1.0) == LF_ERR_NULL && lf_start(NULL, 0.0) == LF_ERR_NULL);
+    EXPECT(lf_end(NULL) == LF_ERR_NULL);
+    lf_destroy(NULL);
+
+    if (lf_create_from_file(argv[1], &t, error, sizeof error) != LF_OK) {
+        fprintf(stderr, "cannot load %s: %s\n", argv[1], error);
+        return 1;
+    }
+    {
+        double kin[LF_KIN_SIZE], loads[LF_LOADS_SIZE], *out;
+        const double pitch[3] = {0.0, 0.0, 0.0};
+        const int n = lf_output_count(t);
+        int k, i;
+        out = (double *)calloc((size_t)n, sizeof(double));
+        identity(kin);
+        EXPECT(lf_output_name(t, n) == NULL && lf_output_name(t, -1) == NULL);
+        EXPECT(lf_start(t, 0.0) == LF_ERR_UNBOUND);
+        EXPECT(lf_bind_outputs(t, out, n + 1) == LF_ERR_ARGUMENT);
+        EXPECT(lf_set_blade_pitch(t, pitch, 2) == LF_ERR_ARGUMENT);
+        EXPECT(lf_set_time_step(t, -1.0) == LF_ERR_TIME);
+        EXPECT(lf_set_pitch_actuator(t, 7, 1.0, 1.0, 0.0) == LF_ERR_ARGUMENT);
+        EXPECT(lf_set_controller_bladed(t, "/nonexistent.so", "x", "y", 0.0) == LF_ERR_CONTROLLER);
+        EXPECT(lf_bind_kinematics(t, kin) == LF_OK && lf_bind_loads(t, loads) == LF_OK);
+        EXPECT(lf_bind_outputs(t, out, n) == LF_OK);
+        EXPECT(lf_set_wind_steady(t, 10.0, 150.0, 0.14, 0.0, 0.0) == LF_OK);
+        EXPECT(lf_set_rotor_speed(t, 0.7) == LF_OK && lf_set_blade_pitch(t, pitch, 3) == LF_OK);
+        EXPECT(lf_step(t, 1.0) == LF_ERR_STATE);
+        EXPECT(lf_start(t, 0.0) == LF_OK);
+        for (k = 1; k <= 50; ++k) EXPECT(lf_step(t, 0.2 * k) == LF_OK);
+        EXPECT(lf_step(t, 1.0) == LF_ERR_TIME);
+        kin[4] = NAN;
+        EXPECT(lf_step(t, 20.0) == LF_ERR_NUMERIC);
+        identity(kin);
+        for (i = 0; i < LF_LOADS_SIZE; ++i) EXPECT(isfinite(loads[i]));
+        EXPECT(loads[0] > 1e5);  /* thrust, N */
+        EXPECT(lf_end(t) == LF_OK && lf_step(t, 30.0) == LF_ERR_STATE);
+        free(out);
+    }
+    lf_destroy(t);
+    if (failures) fprintf(stderr, "%d failure(s)\n", failures);
+    return failures ? 1 : 0;
+}
