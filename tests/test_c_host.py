@@ -47,7 +47,7 @@ def c_host(tmp_path_factory):
 
 
 def test_c_host_reproduces_orcawind(c_host, tmp_path):
-    """The same turbine file, motion and wind through the C host and through orcawind: the same loads."""
+    """The same turbine file, motion and wind through the C host and through orcawind: the same loads, to 1e-12."""
     case = write_case(tmp_path, rotor_case(8.0, MOTION, rpm=5.69, pitch=0.1, tmax=30.0))
     model = tmp_path / "iea15.turbine"
     assert cli("export-turbine", str(case), "-o", str(model)).returncode == 0
@@ -62,7 +62,7 @@ def test_c_host_reproduces_orcawind(c_host, tmp_path):
     assert np.allclose(host["Time"], ours["Time"])
     for name in ("AeroFxi", "AeroFzi", "AeroMyi", "RtAeroFxh"):
         scale = np.abs(ours[name]).max()
-        assert np.allclose(host[name], ours[name], rtol=0, atol=1e-8 * scale), name
+        assert np.allclose(host[name], ours[name], rtol=0, atol=1e-12 * scale), name
 
 
 def test_c_host_reports_a_bad_model_file(c_host, tmp_path):

@@ -96,7 +96,7 @@ int main(int argc, char **argv) {
             failed = check(t, lf_step(t, time), "lf_step");
         }
         if (!failed)
-            fprintf(csv, "%.6f,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e\n", time, loads[0], loads[1], loads[2],
+            fprintf(csv, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", time, loads[0], loads[1], loads[2],
                     loads[3], loads[4], loads[5], thrust >= 0 ? outputs[thrust] : 0.0);
     }
     if (!failed) failed = check(t, lf_end(t), "lf_end");
