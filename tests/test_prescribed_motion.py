@@ -13,13 +13,15 @@ period = [60.0, 0, 0, 0, 0, 0]
 
 
 def test_surge_changes_thrust_by_dTdU_times_velocity(tmp_path):
-    """2 m / 60 s surge at 8 m/s: T(t) - T_fixed(t) = -dT/dU * surge velocity, within 5 %."""
-    moving = run_case(tmp_path, rotor_case(8.0, SURGE))
-    fixed = run_case(tmp_path, rotor_case(8.0))
+    """2 m / 60 s surge at 8 m/s: T(t) - T_fixed(t) = -dT/dU * surge velocity, within 5 % (quasi-steady
+    BEM, DBEMT off: dynamic inflow would lag and soften the response by design)."""
+    qs = "dbemt_mode = 0"
+    moving = run_case(tmp_path, rotor_case(8.0, SURGE, turbine_extra=qs))
+    fixed = run_case(tmp_path, rotor_case(8.0, turbine_extra=qs))
     dv = 0.05
-    hi = run_case(tmp_path, rotor_case(8.0 + dv, tmax=2.0))["RtAeroFxh"][-1]
-    lo = run_case(tmp_path, rotor_case(8.0 - dv, tmax=2.0))["RtAeroFxh"][-1]
-    same_azimuth = run_case(tmp_path, rotor_case(8.0, tmax=2.0))["RtAeroFxh"][-1]
+    hi = run_case(tmp_path, rotor_case(8.0 + dv, tmax=2.0, turbine_extra=qs))["RtAeroFxh"][-1]
+    lo = run_case(tmp_path, rotor_case(8.0 - dv, tmax=2.0, turbine_extra=qs))["RtAeroFxh"][-1]
+    same_azimuth = run_case(tmp_path, rotor_case(8.0, tmax=2.0, turbine_extra=qs))["RtAeroFxh"][-1]
     assert abs(same_azimuth - fixed["RtAeroFxh"][10]) < 1e-6 * same_azimuth  # same azimuth, same load
     dtdu = (hi - lo) / (2 * dv)
     t = moving["Time"]

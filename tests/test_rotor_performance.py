@@ -36,9 +36,11 @@ def read_rosco_table():
 
 
 def ccblade_like(model):
-    """libfast configured as ROSCO's toolbox configures CCBlade: no skewed-wake model, straight blade."""
+    """libfast configured as ROSCO's toolbox configures CCBlade: steady BEM (no dynamic inflow), no
+    skewed-wake model, straight blade."""
     model.bem.skew_model = False
     model.bem.curvature = False
+    model.bem.dbemt_mode = 0
     return model
 
 

@@ -132,6 +132,7 @@ void check_model(const TurbineModel &m, int end_line) {
     if (m.nodes.size() < 2) bad("at least 2 blade nodes are needed");
     if (m.airfoils.empty()) bad("no airfoil tables");
     if (m.time_step <= 0) bad("time_step must be > 0");
+    if (m.bem.dbemt_mode == 1 && !(m.bem.tau1_const > 0)) bad("dbemt_mode 1 needs tau1_const > 0");
     if (m.air_density <= 0) bad("air_density must be > 0");
     if (m.blade_inertia < 0 || m.hub_inertia < 0 || m.generator_inertia < 0) bad("inertias must be >= 0");
     if (m.gearbox_ratio <= 0) bad("gearbox_ratio must be > 0");
@@ -203,6 +204,8 @@ bool parse_model(std::string_view text, TurbineModel &m, std::string &error) {
             {"skew_model", flag(m.bem.skew_model)},
             {"curvature", flag(m.bem.curvature)},
             {"skew_factor", number(m.bem.skew_factor)},
+            {"dbemt_mode", [&](const std::string &tok, int ln, const std::string &key) { m.bem.dbemt_mode = to_count(tok, ln, key, 0, 2); }},
+            {"tau1_const", number(m.bem.tau1_const)},
             {"tolerance", number(m.bem.tolerance)},
             {"max_iter", [&](const std::string &tok, int ln, const std::string &key) { m.bem.max_iter = to_count(tok, ln, key, 1, 10000); }},
         };

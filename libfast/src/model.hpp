@@ -32,6 +32,8 @@ struct BemSwitches {
     bool skew_model = true; // Pitt/Peters skewed-wake redistribution
     bool curvature = true;  // blade prebend/sweep in element position and orientation
     double skew_factor = 15.0 * 3.14159265358979323846 / 32.0;
+    int dbemt_mode = 0;       // dynamic BEM (AeroDyn DBEMT_Mod): 0 off, 1 constant tau1, 2 tau1 from the flow
+    double tau1_const = 0.0;  // s, for mode 1
     double tolerance = 1e-6;  // on the inflow angle (rad)
     int max_iter = 100;
 };

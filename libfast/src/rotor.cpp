@@ -8,11 +8,11 @@ const char *const kChannelNames[kChannelCount] = {
     "Azimuth",   "RotSpeed",  "BldPitch1", "BldPitch2", "BldPitch3", "Wind1VelX", "Wind1VelY", "Wind1VelZ",
     "RtAeroFxh", "RtAeroFyh", "RtAeroFzh", "RtAeroMxh", "RtAeroMyh", "RtAeroMzh", "RtAeroPwr", "RtAeroCp",
     "RtAeroCt",  "RtAeroCq",  "RtTSR",     "RtVAvgxh",  "RtSkew",    "RtArea",    "AeroFxi",   "AeroFyi",
-    "AeroFzi",   "AeroMxi",   "AeroMyi",   "AeroMzi",   "BEMIter",   "GenSpeed",  "GenTq",     "GenPwr"};
+    "AeroFzi",   "AeroMxi",   "AeroMyi",   "AeroMzi",   "BEMIter",   "GenSpeed",  "GenTq",     "GenPwr",    "DBEMTau1"};
 const char *const kChannelUnits[kChannelCount] = {
     "deg", "rpm", "deg", "deg", "deg", "m/s", "m/s", "m/s", "N",   "N",   "N", "N-m", "N-m", "N-m", "W",
     "-",   "-",   "-",   "-",   "m/s", "deg", "m^2", "N",   "N",   "N",   "N-m", "N-m", "N-m", "-",
-    "rpm", "kN-m", "kW"};
+    "rpm", "kN-m", "kW", "s"};
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -59,7 +59,7 @@ Rotor::Rotor(const TurbineModel &model) : model_(model) {
     }
 }
 
-void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time, const RotorInputs &in,
+void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time, double h, const RotorInputs &in,
                      double *loads, double *ch) {
     const double reference_speed = wind.speed_at(time);
     const Mat3 &rot = base.orientation;
@@ -106,6 +106,15 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
     const bool skewed = model_.bem.skew_model && v_plane.norm() > 1e-9 && std::fabs(v_axial) > 1e-9;
     const Vec3 skew_dir = skewed ? Vec3(v_plane.normalized()) : Vec3::Zero();
 
+    // Dynamic BEM (Oye's two-time-constant filter, as AeroDyn's DBEMT): tau1 from the rotor-averaged
+    // induction and inflow (mode 2) or given (mode 1), tau2 = (0.39 - 0.26 (r/R)^2) tau1, k = 0.6.
+    const int dbemt = model_.bem.dbemt_mode;
+    double tau1 = model_.bem.tau1_const;
+    if (dbemt == 2 && std::fabs(v_axial) > 1e-6)
+        tau1 = 1.1 / (1.0 - 1.3 * std::min(mean_induction_, 0.5)) * model_.tip_radius / std::fabs(v_axial);
+    const bool filter = dbemt > 0 && dbemt_started_ && h > 0.0 && tau1 > 0.0;
+    double induction_sum = 0.0;
+
     // Pass 2: BEM per element, loads integrated along the span.
     const double rho = model_.air_density;
     Vec3 force = Vec3::Zero(), moment = Vec3::Zero();
@@ -121,14 +130,33 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
             const Induction ind = solve_induction(el.inflow, polar, model_.bem, el.phi_guess, have_guess_, el.slope);
             el.phi_guess = ind.phi;
             iterations += ind.evaluations;
+            double a = ind.a, ap = ind.ap;
             if (skewed) {  // Pitt/Peters: more induction on the downwind side of the disc
                 const double chi = (0.6 * ind.a + 1.0) * skew;
-                const double factor =
-                    1.0 + model_.bem.skew_factor * nd.radius / model_.tip_radius * std::tan(0.5 * chi) * downwind;
-                el.solution = solution_for_induction(el.inflow, polar, ind.a * factor, ind.ap);
-            } else {
-                el.solution = element_solution(el.inflow, polar, ind);
+                a *= 1.0 + model_.bem.skew_factor * nd.radius / model_.tip_radius * std::tan(0.5 * chi) * downwind;
             }
+            induction_sum += ind.a;
+            if (dbemt > 0) {
+                const double vx = el.inflow.vx, vy = el.inflow.vy;
+                const double qs[2] = {-a * vx, ap * vy};
+                if (!dbemt_started_) {
+                    for (int c = 0; c < 2; ++c) el.w_qs[c] = el.w_int[c] = el.w[c] = qs[c];
+                } else if (filter) {
+                    const double x = nd.radius / model_.tip_radius;
+                    const double tau2 = (0.39 - 0.26 * x * x) * tau1;
+                    const double d1 = std::exp(-h / tau1), d2 = std::exp(-h / tau2);
+                    for (int c = 0; c < 2; ++c) {
+                        const double input = qs[c] + 0.6 * tau1 * (qs[c] - el.w_qs[c]) / h;  // Wqs + k tau1 dWqs/dt
+                        el.w_int[c] = input + (el.w_int[c] - input) * d1;
+                        el.w[c] = el.w_int[c] + (el.w[c] - el.w_int[c]) * d2;
+                        el.w_qs[c] = qs[c];
+                    }
+                }
+                const bool flow = std::fabs(vx) > 1e-6 && std::fabs(vy) > 1e-6;
+                if (flow) a = -el.w[0] / vx, ap = el.w[1] / vy;
+            }
+            el.solution = a == ind.a && ap == ind.ap ? element_solution(el.inflow, polar, ind)
+                                                     : solution_for_induction(el.inflow, polar, a, ap);
             const ElementSolution &s = el.solution;
             const double q = 0.5 * rho * s.w * s.w * nd.chord * nd.weight;
             const Vec3 f = q * (s.cn * el.normal + s.ct * el.tangential);
@@ -137,6 +165,8 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
         }
     }
     have_guess_ = true;
+    dbemt_started_ = dbemt > 0;
+    mean_induction_ = induction_sum / static_cast<double>(blades * n);
 
     for (int i = 0; i < 3; ++i) {
         loads[i] = force[i];
@@ -175,6 +205,7 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
     ch[kRtArea] = area;
     for (int i = 0; i < 6; ++i) ch[kAeroFxi + i] = loads[i];
     ch[kBEMIter] = static_cast<double>(iterations) / static_cast<double>(blades * n);
+    ch[kDBEMTau1] = dbemt > 0 ? tau1 : 0.0;
 }
 
 }  // namespace lf

@@ -48,6 +48,7 @@ enum Channel : int {
     kGenSpeed,
     kGenTq,
     kGenPwr,
+    kDBEMTau1,
     kChannelCount
 };
 
@@ -67,7 +68,8 @@ class Rotor {
 
     // Evaluates the loads; `loads` gets force and moment about the tower base
     // (global frame), `channels` every output channel.
-    void evaluate(const Kinematics &base, const SteadyWind &wind, double time, const RotorInputs &in,
+    // h: the time since the last evaluation, by which dynamic states advance (0: re-evaluate only).
+    void evaluate(const Kinematics &base, const SteadyWind &wind, double time, double h, const RotorInputs &in,
                   double *loads, double *channels);
 
   private:
@@ -84,6 +86,8 @@ class Rotor {
         ElementSolution solution;
         double phi_guess = 0.0;
         double slope = 0.0;  // of the BEM residual at phi_guess
+        // dynamic BEM (Oye): quasi-steady, intermediate and filtered induced velocities (axial, tangential)
+        double w_qs[2] = {0, 0}, w_int[2] = {0, 0}, w[2] = {0, 0};
     };
 
     TurbineModel model_;
@@ -93,6 +97,8 @@ class Rotor {
     Vec3 shaft_axis_, hub_;          // in the turbine frame
     double swept_radius_ = 0.0;
     bool have_guess_ = false;
+    bool dbemt_started_ = false;
+    double mean_induction_ = 0.0;  // rotor average of the last quasi-steady axial induction
 };
 
 }  // namespace lf

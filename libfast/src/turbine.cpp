@@ -20,8 +20,8 @@ void Turbine::set_pitch_actuator(int kind, double parameter, double damping, dou
     for (auto &a : actuators_) a.configure(kind, parameter, damping, rate_limit);
 }
 
-void Turbine::evaluate(const Kinematics &k) {
-    rotor_.evaluate(k, wind, time_, inputs, loads_, channels_);
+void Turbine::evaluate(const Kinematics &k, double h) {
+    rotor_.evaluate(k, wind, time_, h, inputs, loads_, channels_);
     aero_torque_ = channels_[kRtAeroMxh];
     const double ratio = model_.gearbox_ratio;
     // Without a controller the generator holds the prescribed speed: it balances the aerodynamic torque.
@@ -94,7 +94,7 @@ void Turbine::advance(const Kinematics &k, double h) {
         inputs.azimuth = std::fmod(inputs.azimuth + inputs.omega * h, 2.0 * kPi);
     }
     time_ += h;
-    evaluate(k);
+    evaluate(k, h);
 }
 
 int Turbine::start(const Kinematics &k, double t0, std::string &error) {
@@ -103,14 +103,14 @@ int Turbine::start(const Kinematics &k, double t0, std::string &error) {
     drivetrain_.reset(inputs.azimuth, inputs.omega);
     for (int i = 0; i < 3; ++i) actuators_[i].reset(inputs.pitch[i]);
     generator_torque_ = 0.0;
-    evaluate(k);
+    evaluate(k, 0.0);
     if (controller_) {
         controller_dt_ = requested_controller_dt_ > 0.0 ? requested_controller_dt_ : dt;
         io_.pitch_demand[0] = io_.pitch_demand[1] = io_.pitch_demand[2] = inputs.pitch[0];
         if (int s = call_controller(0, k, error)) return s;
         generator_torque_ = io_.generator_torque_demand;
         next_call_ = t0 + controller_dt_;
-        evaluate(k);
+        evaluate(k, 0.0);
     }
     std::memcpy(mean_loads_, loads_, sizeof loads_);
     running_ = true;
@@ -122,7 +122,7 @@ int Turbine::step(const Kinematics &target, double t_end, std::string &error) {
     const double span = t_end - time_;
     const int count = span > 1e-9 ? static_cast<int>(std::ceil(span / dt - 1e-9)) : 0;
     if (count == 0) {  // same time, new kinematics: re-evaluate without advancing
-        evaluate(target);
+        evaluate(target, 0.0);
         std::memcpy(mean_loads_, loads_, sizeof loads_);
     } else {
         const double h = span / count;

@@ -41,7 +41,7 @@ class Turbine {
     const TurbineModel &model() const { return model_; }
 
   private:
-    void evaluate(const Kinematics &k);
+    void evaluate(const Kinematics &k, double h);
     void advance(const Kinematics &k, double h);
     int call_controller(int status, const Kinematics &k, std::string &error);
 

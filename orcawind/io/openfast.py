@@ -191,6 +191,8 @@ def read_turbine_model(fst_path: Path) -> TurbineModel:
         skew_model=skew_mod == 1,
         skew_factor=ad.number("SkewRedistrFactor", default=15.0 * np.pi / 32.0),
         max_iter=int(ad.number("MaxIter")),
+        dbemt_mode={0: 0, 1: 1, 2: 2, 3: 1}.get(int(ad.number("DBEMT_Mod")), 0),
+        tau1_const=ad.number("tau1_const"),
     )
     tower_height, tower_base = ed.number("TowerHt"), ed.number("TowerBsHt")
     sd = DeckFile(fst.file("ServoFile"))

@@ -21,6 +21,8 @@ class BemOptions:
     skew_model: bool = True
     curvature: bool = True
     skew_factor: float = 15.0 * np.pi / 32.0
+    dbemt_mode: int = 0  # AeroDyn DBEMT_Mod: 0 off, 1 constant tau1, 2 tau1 from the flow (3 is read as 1)
+    tau1_const: float = 0.0
     tolerance: float = 1e-6
     max_iter: int = 100
 
@@ -102,6 +104,7 @@ class TurbineModel:
             out.append(f"{flag} {int(getattr(b, flag))}")
         out.append(f"drivetrain_dof {int(self.drivetrain_dof)}")
         out += [f"skew_factor {b.skew_factor!r}", f"tolerance {b.tolerance!r}", f"max_iter {b.max_iter}"]
+        out += [f"dbemt_mode {b.dbemt_mode}", f"tau1_const {b.tau1_const!r}"]
         out.append(f"blade_nodes {len(self.blade)}")
         out.append("# span curve_ac sweep_ac curve_ang_deg twist_deg chord airfoil")
         for row in self.blade:

@@ -16,7 +16,7 @@ from orcawind.libfast import Turbine
 from orcawind.plugins import BackendContext, BackendSpec, hookimpl
 from orcawind.schema import Option
 
-SWITCHES = ("tip_loss", "hub_loss", "tan_ind", "ai_drag", "ti_drag", "skew_model", "curvature")
+SWITCHES = ("tip_loss", "hub_loss", "tan_ind", "ai_drag", "ti_drag", "skew_model", "curvature", "dbemt_mode")
 OPTIONS = {
     "model": Option(
         "string",
@@ -35,6 +35,12 @@ OPTIONS = {
     "ti_drag": Option("bool", None, "drag in the tangential induction (AeroDyn TIDrag)"),
     "skew_model": Option("bool", None, "Pitt/Peters skewed-wake correction (AeroDyn Skew_Mod = 1)"),
     "curvature": Option("bool", True, "blade prebend and sweep (AeroDyn BlCrvAC, BlSwpAC, BlCrvAng)"),
+    "dbemt_mode": Option(
+        "integer",
+        None,
+        "dynamic BEM: 0 off, 1 constant tau1, 2 tau1 from the flow (AeroDyn DBEMT_Mod; default: the deck's)",
+        choices=(0, 1, 2),
+    ),
     "drivetrain_dof": Option("bool", None, "torsionally flexible shaft (ElastoDyn DrTrDOF)"),
     "pitch_actuator": Option(
         "string",

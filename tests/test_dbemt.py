@@ -1,0 +1,48 @@
+"""Dynamic BEM (Oye's filter, AeroDyn's DBEMT_Mod 2): a pitch step on the fixed rotor at 12 m/s."""
+
+import numpy as np
+import pytest
+
+from orcawind.libfast import Turbine
+
+
+def pitch_step(model, mode):
+    model.bem.dbemt_mode = mode
+    t = Turbine(model.to_text())
+    t.kinematics[2] = model.tower_base_height
+    t.set_wind_steady(12.0, 150.0, 0.0)
+    t.set_rotor_speed(7.56 * np.pi / 30)
+    t.set_blade_pitch([np.radians(6.3)] * 3)
+    t.start(0.0)
+    for k in range(1, 151):
+        t.step(0.2 * k)
+    before = t.output("RtAeroFxh")
+    t.set_blade_pitch([np.radians(4.3)] * 3)
+    times, thrust = [], []
+    for k in range(151, 1051):
+        t.step(0.2 * k)
+        times.append(0.2 * k - 30.0)
+        thrust.append(t.output("RtAeroFxh"))
+    return before, t.output("DBEMTau1"), np.array(times), np.array(thrust)  # tau1 of the new state
+
+
+@pytest.fixture(scope="module")
+def responses(_iea_model):
+    import copy
+
+    return {mode: pitch_step(copy.deepcopy(_iea_model), mode) for mode in (0, 2)}
+
+
+def test_thrust_overshoots_and_relaxes_with_tau1(responses):
+    qs_before, _, _, qs = responses[0]
+    before, tau1, t, thrust = responses[2]
+    assert abs(before / qs_before - 1) < 1e-4  # the same steady state as quasi-steady BEM
+    assert abs(thrust[-1] / qs[-1] - 1) < 2e-3  # and again after the step
+    assert thrust[0] > qs[0] + 0.5 * (thrust.max() - qs[0]) and thrust.max() > 1.03 * qs[-1]  # overshoot
+    # late in the relaxation the slow filter dominates: the excess decays as exp(-t / tau1)
+    window = (t > 1.5 * tau1) & (t < 3.5 * tau1)
+    excess = thrust[window] - qs[window]
+    slope = np.polyfit(t[window], np.log(excess), 1)[0]
+    assert abs(-1.0 / slope / tau1 - 1) < 0.1, (-1 / slope, tau1)
+    # tau1 = 1.1 / (1 - 1.3 a) R / U: for the IEA 15 MW at 12 m/s, a little under 20 s
+    assert 10.0 < tau1 < 25.0
