@@ -8,6 +8,7 @@ from orcawind.libfast import Turbine
 
 def pitch_step(model, mode):
     model.bem.dbemt_mode = mode
+    model.bem.tower_potential = False  # no 3P ripple from the tower on the relaxation
     t = Turbine(model.to_text())
     t.kinematics[2] = model.tower_base_height
     t.set_wind_steady(12.0, 150.0, 0.0)

@@ -41,6 +41,7 @@ def ccblade_like(model):
     model.bem.skew_model = False
     model.bem.curvature = False
     model.bem.dbemt_mode = 0
+    model.bem.tower_potential = model.bem.tower_drag = False
     return model
 
 

@@ -133,6 +133,8 @@ void check_model(const TurbineModel &m, int end_line) {
     if (m.airfoils.empty()) bad("no airfoil tables");
     if (m.time_step <= 0) bad("time_step must be > 0");
     if (m.bem.dbemt_mode == 1 && !(m.bem.tau1_const > 0)) bad("dbemt_mode 1 needs tau1_const > 0");
+    if ((m.bem.tower_potential || m.bem.tower_drag) && m.tower.size() < 2)
+        bad("tower_potential and tower_drag need a tower_nodes table");
     if (m.air_density <= 0) bad("air_density must be > 0");
     if (m.blade_inertia < 0 || m.hub_inertia < 0 || m.generator_inertia < 0) bad("inertias must be >= 0");
     if (m.gearbox_ratio <= 0) bad("gearbox_ratio must be > 0");
@@ -206,6 +208,8 @@ bool parse_model(std::string_view text, TurbineModel &m, std::string &error) {
             {"skew_factor", number(m.bem.skew_factor)},
             {"dbemt_mode", [&](const std::string &tok, int ln, const std::string &key) { m.bem.dbemt_mode = to_count(tok, ln, key, 0, 2); }},
             {"tau1_const", number(m.bem.tau1_const)},
+            {"tower_potential", flag(m.bem.tower_potential)},
+            {"tower_drag", flag(m.bem.tower_drag)},
             {"tolerance", number(m.bem.tolerance)},
             {"max_iter", [&](const std::string &tok, int ln, const std::string &key) { m.bem.max_iter = to_count(tok, ln, key, 1, 10000); }},
         };
@@ -226,6 +230,23 @@ bool parse_model(std::string_view text, TurbineModel &m, std::string &error) {
                 int count = to_count(tokens[1], ln, "blade_nodes", 2, 10000);
                 lx.next();
                 read_blade(lx, m, count);
+            } else if (key == "tower_nodes") {
+                require_tokens(lx, 2, "tower_nodes");
+                const int count = to_count(tokens[1], ln, "tower_nodes", 2, 10000);
+                lx.next();
+                for (int i = 0; i < count; ++i) {
+                    if (lx.done()) fail(lx.number(), "tower_nodes: table ends after " + std::to_string(i) + " rows");
+                    require_tokens(lx, 3, "tower node (height diameter cd)");
+                    const auto &t = lx.tokens();
+                    const int l = lx.number();
+                    TurbineModel::TowerNode node{to_number(t[0], l, "tower node height"),
+                                                 to_number(t[1], l, "tower node diameter"), to_number(t[2], l, "tower node cd")};
+                    if (node.diameter <= 0) fail(l, "tower node diameter: expected > 0, got '" + t[1] + "'");
+                    if (!m.tower.empty() && node.height <= m.tower.back().height)
+                        fail(l, "tower node height: expected increasing heights, got " + t[0]);
+                    m.tower.push_back(node);
+                    lx.next();
+                }
             } else if (key == "airfoils") {
                 require_tokens(lx, 2, "airfoils");
                 expected_airfoils = to_count(tokens[1], ln, "airfoils", 1, 10000);

@@ -32,6 +32,8 @@ struct BemSwitches {
     bool skew_model = true; // Pitt/Peters skewed-wake redistribution
     bool curvature = true;  // blade prebend/sweep in element position and orientation
     double skew_factor = 15.0 * 3.14159265358979323846 / 32.0;
+    bool tower_potential = false;  // AeroDyn TwrPotent 1: potential flow around the tower
+    bool tower_drag = false;       // AeroDyn TwrAero: drag on the tower, added to the loads
     int dbemt_mode = 0;       // dynamic BEM (AeroDyn DBEMT_Mod): 0 off, 1 constant tau1, 2 tau1 from the flow
     double tau1_const = 0.0;  // s, for mode 1
     double tolerance = 1e-6;  // on the inflow angle (rad)
@@ -62,6 +64,12 @@ struct TurbineModel {
     bool drivetrain_dof = false;        // torsional flexibility of the shaft
     double time_step = 0.02;
     BemSwitches bem;
+    struct TowerNode {
+        double height;    // above the tower base (m)
+        double diameter;  // (m)
+        double cd;        // drag coefficient
+    };
+    std::vector<TowerNode> tower;  // increasing height; empty: no tower aerodynamics
     std::vector<BladeNode> nodes;
     std::vector<AirfoilTable> airfoils;
 };

@@ -16,7 +16,35 @@ const char *const kChannelUnits[kChannelCount] = {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+
+// Diameter and drag coefficient at a height above the tower base, or false off the tower.
+bool tower_section(const std::vector<TurbineModel::TowerNode> &tower, double h, double &diameter, double &cd) {
+    if (tower.size() < 2 || h < tower.front().height || h > tower.back().height) return false;
+    size_t i = 1;
+    while (i + 1 < tower.size() && tower[i].height < h) ++i;
+    const auto &a = tower[i - 1], &b = tower[i];
+    const double f = (h - a.height) / (b.height - a.height);
+    diameter = a.diameter + f * (b.diameter - a.diameter);
+    cd = a.cd + f * (b.cd - a.cd);
+    return true;
 }
+
+// Potential flow around the tower (AeroDyn's TwrPotent = 1): the wind at offset `d` from the tower
+// axis `axis`, for the undisturbed wind `u`, around a cylinder of the given diameter.
+Vec3 tower_potential_flow(const Vec3 &u, const Vec3 &axis, const Vec3 &d, double diameter) {
+    const Vec3 along = u.dot(axis) * axis;
+    const Vec3 across = u - along;
+    const double speed = across.norm();
+    if (speed < 1e-9) return u;
+    const Vec3 ex = across / speed, ey = axis.cross(ex);
+    const double r = 0.5 * diameter;
+    const double x = d.dot(ex) / r, y = d.dot(ey) / r, rr = x * x + y * y;
+    if (rr < 1.0) return along;  // inside the tower
+    const double ux = speed * (1.0 - (x * x - y * y) / (rr * rr));
+    const double uy = -speed * 2.0 * x * y / (rr * rr);
+    return along + ux * ex + uy * ey;
+}
+}  // namespace
 
 Rotor::Rotor(const TurbineModel &model) : model_(model) {
     polars_.reserve(model.airfoils.size());
@@ -67,6 +95,7 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
     const Vec3 ys = rot * Vec3(0.0, 1.0, 0.0);
     const Vec3 zs = xs.cross(ys);
     const Vec3 hub = base.position + rot * hub_;
+    const Vec3 tower_axis = rot.col(2);
     const Vec3 spin = in.omega * xs;
     const double cc = std::cos(model_.precone), sc = std::sin(model_.precone);
     const int blades = model_.num_blades;
@@ -89,8 +118,17 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
                 base.velocity + base.angular_velocity.cross(el.position - base.position) + spin.cross(arm);
             el.normal = nd.cos_k * en0 - nd.sin_k * ez0;
             el.tangential = et;
-            const Vec3 v_rel = wind.at(el.position, reference_speed) - v_struct;
-            v_sum += v_rel;
+            const Vec3 undisturbed = wind.at(el.position, reference_speed);
+            v_sum += undisturbed - v_struct;  // rotor averages (RtVAvgxh, skew) of the undisturbed wind
+            Vec3 u = undisturbed;
+            if (model_.bem.tower_potential) {
+                const Vec3 offset = el.position - base.position;
+                const double height = offset.dot(tower_axis);
+                double diameter = 0.0, cd = 0.0;
+                if (tower_section(model_.tower, height, diameter, cd))
+                    u = tower_potential_flow(u, tower_axis, offset - height * tower_axis, diameter);
+            }
+            const Vec3 v_rel = u - v_struct;
             el.inflow.vx = v_rel.dot(el.normal);
             el.inflow.vy = -v_rel.dot(et);
             el.inflow.theta = nd.twist + in.pitch[k];
@@ -164,13 +202,29 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
             moment += (el.position - base.position).cross(f);
         }
     }
+    // Tower drag (AeroDyn's TwrAero) on the rigid tower, trapezoidal between the tower nodes.
+    Vec3 tower_force = Vec3::Zero(), tower_moment = Vec3::Zero();
+    if (model_.bem.tower_drag) {
+        const auto &tw = model_.tower;
+        for (size_t i = 0; i < tw.size(); ++i) {
+            const double below = i > 0 ? tw[i].height - tw[i - 1].height : 0.0;
+            const double above = i + 1 < tw.size() ? tw[i + 1].height - tw[i].height : 0.0;
+            const Vec3 arm = tw[i].height * tower_axis;
+            const Vec3 v = wind.at(base.position + arm, reference_speed) -
+                           (base.velocity + base.angular_velocity.cross(arm));
+            const Vec3 across = v - v.dot(tower_axis) * tower_axis;
+            const Vec3 f = 0.5 * rho * tw[i].cd * tw[i].diameter * across.norm() * across * 0.5 * (below + above);
+            tower_force += f;
+            tower_moment += arm.cross(f);
+        }
+    }
     have_guess_ = true;
     dbemt_started_ = dbemt > 0;
     mean_induction_ = induction_sum / static_cast<double>(blades * n);
 
     for (int i = 0; i < 3; ++i) {
-        loads[i] = force[i];
-        loads[3 + i] = moment[i];
+        loads[i] = force[i] + tower_force[i];
+        loads[3 + i] = moment[i] + tower_moment[i];
     }
     const Vec3 m_hub = moment - (hub - base.position).cross(force);
     const Vec3 zh = std::cos(in.azimuth) * zs - std::sin(in.azimuth) * ys;

@@ -192,11 +192,16 @@ def read_turbine_model(fst_path: Path) -> TurbineModel:
         skew_factor=ad.number("SkewRedistrFactor", default=15.0 * np.pi / 32.0),
         max_iter=int(ad.number("MaxIter")),
         dbemt_mode={0: 0, 1: 1, 2: 2, 3: 1}.get(int(ad.number("DBEMT_Mod")), 0),
+        tower_potential=int(ad.number("TwrPotent")) > 0,
+        tower_drag=ad.flag("TwrAero"),
         tau1_const=ad.number("tau1_const"),
     )
     tower_height, tower_base = ed.number("TowerHt"), ed.number("TowerBsHt")
     sd = DeckFile(fst.file("ServoFile"))
     tip, hub, cone = ed.number("TipRad"), ed.number("HubRad"), ed.number("PreCone(1)")
+    towers = int(ad.number("NumTwrNds"))
+    tower = ad.rows_after("NumTwrNds", towers, 3, skip=2) if towers else np.zeros((0, 3))
+    tower[:, 0] -= tower_base  # TwrElev is above MSL; libfast measures from the tower base
     return TurbineModel(
         name=fst.path.stem,
         num_blades=int(ed.number("NumBl")),
@@ -223,6 +228,7 @@ def read_turbine_model(fst_path: Path) -> TurbineModel:
         controller_infile=str(sd.file("DLL_InFile")),
         controller_dt=sd.number("DLL_DT", default=0.0),
         bem=bem,
+        tower=tower,
         tower_base_height=tower_base,
         rotor_speed_rpm=ed.number("RotSpeed"),
         blade_pitch_deg=ed.number("BlPitch(1)"),

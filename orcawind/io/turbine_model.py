@@ -21,6 +21,8 @@ class BemOptions:
     skew_model: bool = True
     curvature: bool = True
     skew_factor: float = 15.0 * np.pi / 32.0
+    tower_potential: bool = False  # AeroDyn TwrPotent (potential flow around the tower)
+    tower_drag: bool = False  # AeroDyn TwrAero
     dbemt_mode: int = 0  # AeroDyn DBEMT_Mod: 0 off, 1 constant tau1, 2 tau1 from the flow (3 is read as 1)
     tau1_const: float = 0.0
     tolerance: float = 1e-6
@@ -63,6 +65,7 @@ class TurbineModel:
     drivetrain_dof: bool = False  # ElastoDyn DrTrDOF
     time_step: float = 0.02
     bem: BemOptions = field(default_factory=BemOptions)
+    tower: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # height above base, diameter, cd
     # Not read by libfast's rotor: kept for the host (hub height, initial state).
     tower_base_height: float = 0.0
     rotor_speed_rpm: float = 0.0
@@ -100,11 +103,24 @@ class TurbineModel:
         }
         out += [f"{k} {v!r}" for k, v in scalars.items()]  # plain floats and ints
         b = self.bem
-        for flag in ("tip_loss", "hub_loss", "tan_ind", "ai_drag", "ti_drag", "skew_model", "curvature"):
+        for flag in (
+            "tip_loss",
+            "hub_loss",
+            "tan_ind",
+            "ai_drag",
+            "ti_drag",
+            "skew_model",
+            "curvature",
+            "tower_potential",
+            "tower_drag",
+        ):
             out.append(f"{flag} {int(getattr(b, flag))}")
         out.append(f"drivetrain_dof {int(self.drivetrain_dof)}")
         out += [f"skew_factor {b.skew_factor!r}", f"tolerance {b.tolerance!r}", f"max_iter {b.max_iter}"]
         out += [f"dbemt_mode {b.dbemt_mode}", f"tau1_const {b.tau1_const!r}"]
+        if len(self.tower):
+            out.append(f"tower_nodes {len(self.tower)}")
+            out += [" ".join(repr(float(v)) for v in row) for row in self.tower]
         out.append(f"blade_nodes {len(self.blade)}")
         out.append("# span curve_ac sweep_ac curve_ang_deg twist_deg chord airfoil")
         for row in self.blade:

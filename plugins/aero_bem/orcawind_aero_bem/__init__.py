@@ -16,7 +16,18 @@ from orcawind.libfast import Turbine
 from orcawind.plugins import BackendContext, BackendSpec, hookimpl
 from orcawind.schema import Option
 
-SWITCHES = ("tip_loss", "hub_loss", "tan_ind", "ai_drag", "ti_drag", "skew_model", "curvature", "dbemt_mode")
+SWITCHES = (
+    "tip_loss",
+    "hub_loss",
+    "tan_ind",
+    "ai_drag",
+    "ti_drag",
+    "skew_model",
+    "curvature",
+    "dbemt_mode",
+    "tower_potential",
+    "tower_drag",
+)
 OPTIONS = {
     "model": Option(
         "string",
@@ -35,6 +46,10 @@ OPTIONS = {
     "ti_drag": Option("bool", None, "drag in the tangential induction (AeroDyn TIDrag)"),
     "skew_model": Option("bool", None, "Pitt/Peters skewed-wake correction (AeroDyn Skew_Mod = 1)"),
     "curvature": Option("bool", True, "blade prebend and sweep (AeroDyn BlCrvAC, BlSwpAC, BlCrvAng)"),
+    "tower_potential": Option(
+        "bool", None, "potential flow around the tower in the blades' inflow (AeroDyn TwrPotent 1)"
+    ),
+    "tower_drag": Option("bool", None, "drag on the tower, in the loads returned to the host (AeroDyn TwrAero)"),
     "dbemt_mode": Option(
         "integer",
         None,
