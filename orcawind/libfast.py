@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import re
 from collections.abc import Callable
 from functools import cache
@@ -26,7 +27,9 @@ def header_path() -> Path:
 
 
 def library_path() -> Path:
-    return _lib_dir() / "libfast.so"
+    """The installed libfast, or the one ORCAWIND_LIBFAST names (a sanitizer or debug build)."""
+    override = os.environ.get("ORCAWIND_LIBFAST")
+    return Path(override) if override else _lib_dir() / "libfast.so"
 
 
 @cache
