@@ -25,6 +25,11 @@ MOTION_NAMES = (
 MOTION_UNITS = ("m/s",) * 3 + ("deg/s",) * 3 + ("m/s^2",) * 3 + ("deg/s^2",) * 3
 
 
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b for 3-vectors (numpy's general cross costs ten times more)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 def rot_x(a: float) -> np.ndarray:
     c, s = np.cos(a), np.sin(a)
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
@@ -96,8 +101,8 @@ class BodyState:
         """Position, velocity and acceleration of a point fixed in the body (body-frame offset r_body)."""
         r = self.orientation @ r_body
         w = self.angular_velocity
-        vel = self.velocity + np.cross(w, r)
-        acc = self.acceleration + np.cross(self.angular_acceleration, r) + np.cross(w, np.cross(w, r))
+        vel = self.velocity + cross(w, r)
+        acc = self.acceleration + cross(self.angular_acceleration, r) + cross(w, cross(w, r))
         return self.position + r, vel, acc
 
     def dofs(self, origin: np.ndarray) -> np.ndarray:
@@ -133,8 +138,8 @@ class PrescribedMotion:
         yaw_rate, pitch_rate, roll_rate = qd[5], qd[4], qd[3]
         omega = yaw_rate * ez + pitch_rate * e_pitch + roll_rate * e_roll
         # d/dt of the moving axes: e_pitch turns with the yaw rate, e_roll with yaw and pitch rates.
-        d_e_pitch = np.cross(yaw_rate * ez, e_pitch)
-        d_e_roll = np.cross(yaw_rate * ez + pitch_rate * e_pitch, e_roll)
+        d_e_pitch = cross(yaw_rate * ez, e_pitch)
+        d_e_roll = cross(yaw_rate * ez + pitch_rate * e_pitch, e_roll)
         alpha = qdd[5] * ez + qdd[4] * e_pitch + pitch_rate * d_e_pitch + qdd[3] * e_roll + roll_rate * d_e_roll
         return BodyState(
             position=self.origin + q[:3],

@@ -7,10 +7,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .bodies import DOF_NAMES, DOF_UNITS, MOTION_NAMES, MOTION_UNITS, BodyState
+from .bodies import DOF_NAMES, DOF_UNITS, MOTION_NAMES, MOTION_UNITS, BodyState, cross
 from .case import Case
 from .errors import CaseError
-from .integrate import BodySystem, FreeBody, GeneralizedAlpha, RungeKutta4, cross
+from .integrate import BodySystem, FreeBody, GeneralizedAlpha, RungeKutta4
 from .io.recording import Recorder
 from .plugins import Backend, BackendContext
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .bodies import BodyState, MassProperties
+from .bodies import BodyState, MassProperties, cross
 
 # (t, states) -> forces and moments on every free body about its reference point, global frame
 ForceFunction = Callable[[float, list[BodyState]], list[np.ndarray]]
@@ -25,11 +25,6 @@ ForceFunction = Callable[[float, list[BodyState]], list[np.ndarray]]
 
 def skew(v: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-
-
-def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a x b for 3-vectors (numpy's general cross costs ten times more)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
 def rate_matrices(q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from orcawind.bodies import BodyState, rot_z
+from orcawind.bodies import BodyState, cross, rot_z
 from orcawind.errors import OrcawindError
 from orcawind.io.data import resolve
 from orcawind.io.openfast import read_turbine_model
@@ -145,7 +145,7 @@ class BemTurbine:
 
     def loads(self) -> dict[str, np.ndarray]:
         f, m = self.lib.loads[:3], self.lib.loads[3:]
-        return {self.body: np.concatenate([f, m + np.cross(self._base - self._ref, f)])}
+        return {self.body: np.concatenate([f, m + cross(self._base - self._ref, f)])}
 
     def outputs(self) -> dict[str, float]:
         return dict(zip(self.lib.channels, self.lib.outputs.tolist()))
