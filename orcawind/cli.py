@@ -44,9 +44,7 @@ def cmd_run(args) -> int:
 
 def cmd_validate(args) -> int:
     case = _load(args)
-    sim = Simulation(case)  # builds every backend: reads decks, creates libfast instances
-    for _, backend in sim.backends:
-        backend.finalize()
+    Simulation(case).finalize()  # builds every backend (reads decks, creates libfast instances), then frees
     print(
         f"{case.path}: OK ({len(case.bodies)} bodies, {len(case.turbines)} turbines, "
         f"tmax {case.tmax:g} s, dt_global {case.dt_global:g} s, dt_turbine {case.dt_turbine:g} s)"

@@ -38,18 +38,23 @@ class Simulation:
         self.case = case
         self.turbines: list[tuple[str, Backend]] = []  # (channel prefix, backend)
         self.body_backends: list[tuple[str, Backend]] = []
-        try:
-            self._build(case)
-        except BaseException:
-            for _, backend in self.backends:
-                backend.finalize()
-            raise
         self._body_prefix = [f"{b.name}." if len(case.bodies) > 1 else "" for b in case.bodies]
         self._free = [b for b in case.bodies if b.motion is None]
         self._prescribed = [b for b in case.bodies if b.motion is not None]
         self.system = None
-        if self._free:
-            self._setup_free_bodies()
+        try:
+            self._build(case)
+            if self._free:
+                self._setup_free_bodies()
+        except BaseException:
+            self.finalize()
+            raise
+
+    def finalize(self) -> None:
+        """Every backend's finalize, once (controllers' last calls, temporary files)."""
+        backends, self.turbines, self.body_backends = self.backends, [], []
+        for _, backend in backends:
+            backend.finalize()
 
     @property
     def backends(self) -> list[tuple[str, Backend]]:
@@ -151,25 +156,26 @@ class Simulation:
     def run(self, out: Path | None = None, progress=None) -> Results:
         case = self.case
         steps = int(np.ceil(case.tmax / case.dt_global - 1e-9))
-        states = self.states(0.0)
-        for _, backend in self.backends:
-            backend.initialize(0.0, states)
-        if self.system is not None:
-            self._hold_turbine_loads()
-            self.integrator.start(self.system, 0.0, self._forces)
-            states = self.states(0.0)
-        names, units, first = self._sample(0.0, states)
-        keep = self._selection(names)
-        rows = [[first[i] for i in keep]]
-        sel_names, sel_units = [names[i] for i in keep], [units[i] for i in keep]
-        recorder = Recorder(out, sel_names, sel_units, case.data) if out is not None else None
+        recorder = None
         try:
+            states = self.states(0.0)
+            for _, backend in self.backends:
+                backend.initialize(0.0, states)
+            if self.system is not None:
+                self._hold_turbine_loads()
+                self.integrator.start(self.system, 0.0, self._forces)
+                states = self.states(0.0)
+            names, units, first = self._sample(0.0, states)
+            keep = self._selection(names)
+            rows = [[first[i] for i in keep]]
+            sel_names, sel_units = [names[i] for i in keep], [units[i] for i in keep]
+            recorder = Recorder(out, sel_names, sel_units, case.data) if out is not None else None
             if recorder:
                 recorder.write(0.0, rows[0])
             t_prev = 0.0
             for n in range(1, steps + 1):
                 t = min(n * case.dt_global, case.tmax)
-                held = self.states(t) if self.system is None else {**self.states(t), **self.states(t_prev)}
+                held = self.states(t)  # prescribed bodies at t, free ones still at t_n: the paper's lag
                 for _, backend in self.turbines:
                     backend.advance(t, held)
                 if self.system is not None:
@@ -190,8 +196,7 @@ class Simulation:
         finally:
             if recorder:
                 recorder.close()
-            for _, backend in self.backends:
-                backend.finalize()
+            self.finalize()
         data = np.array(rows)
         return Results({n: data[:, i] for i, n in enumerate(sel_names)}, dict(zip(sel_names, sel_units)))
 

@@ -277,3 +277,27 @@ def test_wave_record_is_reproduced(tmp_path):
     band = from_record(REFERENCE / "caseB_dev_wave.txt")  # the default band, to 4 rad/s
     hs = 4 * np.sqrt(0.5 * np.sum(band.amplitude**2))
     assert abs(hs / 2.0 - 1) < 0.1  # the case's Hs of 2.0 m, to sampling variability
+
+
+def test_prescribed_and_free_bodies_together(tmp_path):
+    """A turbine on a prescribed body sees that body at each step's end whatever else floats nearby."""
+    from casebuild import rotor_case
+
+    surge = "[bodies.motion]\namplitude = [2.0, 0, 0, 0, 0, 0]\nperiod = [60.0, 0, 0, 0, 0, 0]"
+    alone = run_case(tmp_path, rotor_case(8.0, surge, tmax=10.0))
+    floating = f"""
+[[bodies]]
+name = "float"
+position = [500.0, 0, 0]
+dynamics = "free"
+structure = "rosco:{DECK}"
+initial = [0, 0, 2.0, 0, 0, 0]
+[bodies.hydro]
+backend = "cummins"
+extra_stiffness = {STIFFNESS}
+"""
+    text = rotor_case(8.0, surge, tmax=10.0).replace("[[turbines]]", floating + "\n[[turbines]]")
+    both = run_case(tmp_path, text)
+    assert np.array_equal(both["RtAeroFxh"], alone["RtAeroFxh"])
+    assert np.allclose(both["platform.PtfmSurge"], alone["PtfmSurge"])
+    assert np.ptp(both["float.PtfmHeave"]) > 0.1  # and the other body does move
