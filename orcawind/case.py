@@ -60,7 +60,12 @@ WAVES = {
     "repeat": Option(
         "number", 3600.0, "jonswap: the sea repeats after this long (sets the frequency step)", "s", positive=True
     ),
-    "file": Option("string", "", "record: two columns, time (s) and elevation (m) at the platform origin"),
+    "file": Option(
+        "string",
+        "",
+        "record: time (s) and elevation (m) at the platform origin, two columns, or "
+        "the Wave1Elev channel of an OpenFAST .out / .csv(.gz) output",
+    ),
     "direction": Option("number", 0.0, "propagation direction about z, 0 = towards +x", "deg"),
 }
 WIND = {

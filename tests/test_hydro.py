@@ -301,3 +301,16 @@ extra_stiffness = {STIFFNESS}
     assert np.array_equal(both["RtAeroFxh"], alone["RtAeroFxh"])
     assert np.allclose(both["platform.PtfmSurge"], alone["PtfmSurge"])
     assert np.ptp(both["float.PtfmHeave"]) > 0.1  # and the other body does move
+
+
+def test_wave_record_from_an_openfast_output():
+    """The Wave1Elev channel of OpenFAST's own output is the same sea as the record it ran with."""
+    from conftest import REFERENCE
+
+    from orcawind.environment.waves import read_record
+
+    t_out, eta_out = read_record(REFERENCE / "caseB_dev.csv.gz")
+    t_rec, eta_rec = read_record(REFERENCE / "caseB_dev_wave.txt")
+    n = min(len(t_out), len(t_rec))
+    assert np.allclose(t_out[:n], t_rec[:n]) and n > 20000
+    assert np.allclose(eta_out[:n], eta_rec[:n], atol=1e-5)

@@ -65,16 +65,54 @@ def jonswap(
     return WaveComponents(omega, amplitude, phase, direction)
 
 
-def from_record(path: Path, direction: float = 0.0, omega_max: float = 4.0) -> WaveComponents:
-    """Components of a measured elevation record at the platform origin: two columns, time (s) and
-    elevation (m), lines starting with '#' ignored (OpenFAST WaveMod 5's form), equally spaced in time."""
+def _openfast_columns(path: Path, lines: list[str], delimiter: str | None) -> tuple[np.ndarray, np.ndarray]:
+    """Time and Wave1Elev from an OpenFAST output table: a line of channel names starting with Time,
+    a line of units, then rows (text .out, or the CSV form)."""
+    head = next((i for i, line in enumerate(lines) if line.replace(",", " ").split()[:1] == ["Time"]), None)
+    if head is None:
+        raise OrcawindError(f"{path}: no line of channel names starting with 'Time'")
+    names = [n.strip() for n in (lines[head].split(delimiter) if delimiter else lines[head].split())]
+    if "Wave1Elev" not in names:
+        raise OrcawindError(f"{path}: no Wave1Elev channel (channels: {', '.join(names[:12])}, ...)")
+    column = names.index("Wave1Elev")
     try:
+        data = np.array(
+            [
+                [float(v) for v in (line.split(delimiter) if delimiter else line.split())]
+                for line in lines[head + 2 :]
+                if line.strip()
+            ]
+        )
+    except ValueError as exc:
+        raise OrcawindError(f"{path}: a data row is not numeric ({exc})") from None
+    return data[:, 0], data[:, column]
+
+
+def read_record(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """(time, elevation): two columns with '#' comments (OpenFAST WaveMod 5's form), or the Time and
+    Wave1Elev channels of an OpenFAST output (.out text, or .csv / .csv.gz with a units row)."""
+    import gzip
+
+    name = path.name.lower()
+    try:
+        if name.endswith((".out", ".csv", ".csv.gz")):
+            opener = gzip.open if name.endswith(".gz") else open
+            with opener(path, "rt") as f:
+                lines = f.read().splitlines()
+            return _openfast_columns(path, lines, "," if ".csv" in name else None)
         data = np.loadtxt(path, comments="#", ndmin=2)
     except (OSError, ValueError) as exc:
         raise OrcawindError(f"{path}: cannot read a wave-elevation record: {exc}") from None
-    if data.shape[1] < 2 or len(data) < 4:
-        raise OrcawindError(f"{path}: expected two columns (time s, elevation m) and at least 4 rows")
-    t, eta = data[:, 0], data[:, 1]
+    if data.shape[1] < 2:
+        raise OrcawindError(f"{path}: expected two columns (time s, elevation m)")
+    return data[:, 0], data[:, 1]
+
+
+def from_record(path: Path, direction: float = 0.0, omega_max: float = 4.0) -> WaveComponents:
+    """Components of a measured elevation record at the platform origin, equally spaced in time."""
+    t, eta = read_record(path)
+    if len(t) < 4:
+        raise OrcawindError(f"{path}: expected at least 4 samples")
     dt = np.diff(t)
     if np.any(dt <= 0) or np.ptp(dt) > 1e-6 * dt.mean() + 1e-9:
         raise OrcawindError(f"{path}: times must be equally spaced and increasing")
