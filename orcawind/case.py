@@ -248,6 +248,16 @@ def _choice(role: str, table: dict, file: str, prefix: str, base: dict, name_key
     return Choice(spec, options)
 
 
+def _sub_choice(role: str, raw: dict, key: str, file: str, prefix: str) -> Choice | None:
+    """The backend table `key` inside `raw` (e.g. a body's [bodies.hydro]), or None without one."""
+    if key not in raw:
+        return None
+    table = raw[key]
+    if not isinstance(table, dict) or "backend" not in table:
+        raise CaseError(file, f"{prefix}.{key}", "expected a table with a `backend` key")
+    return _choice(role, table, file, f"{prefix}.{key}", {"backend": table["backend"]})
+
+
 def _motion(data: dict, file: str, prefix: str, origin: np.ndarray) -> PrescribedMotion:
     m = check_table(data, MOTION, file, prefix)
     deg = np.array([1.0, 1.0, 1.0, np.pi / 180, np.pi / 180, np.pi / 180])
@@ -352,12 +362,7 @@ def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
             initial = np.concatenate([np.array(b["initial"]) * deg, np.array(b["initial_velocity"]) * deg])
         else:
             motion = _motion(raw.get("motion", {}), file, f"{prefix}.motion", origin)
-        hydro = None
-        if "hydro" in raw:
-            h = raw["hydro"]
-            if not isinstance(h, dict) or "backend" not in h:
-                raise CaseError(file, f"{prefix}.hydro", "expected a table with a `backend` key")
-            hydro = _choice("hydro", h, file, f"{prefix}.hydro", {"backend": h["backend"]})
+        hydro = _sub_choice("hydro", raw, "hydro", file, prefix)
         bodies.append(Body(b["name"], origin, motion, hydro, mass, initial))
     names = [b.name for b in bodies]
     if len(set(names)) != len(names):
@@ -373,12 +378,7 @@ def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
         base = dict(t)
         if t["body"] not in names:
             raise CaseError(file, f"{prefix}.body", f"no body named {t['body']!r} (bodies: {', '.join(names)})")
-        controller = None
-        if "controller" in raw:
-            c = raw["controller"]
-            if not isinstance(c, dict) or "backend" not in c:
-                raise CaseError(file, f"{prefix}.controller", "expected a table with a `backend` key")
-            controller = _choice("controller", c, file, f"{prefix}.controller", {"backend": c["backend"]})
+        controller = _sub_choice("controller", raw, "controller", file, prefix)
         base["controller"] = None  # handled above, not a turbine-backend option
         turbine = _choice("turbine", raw, file, prefix, base)
         turbines.append(Turbine(t["name"], t["body"], turbine, controller))

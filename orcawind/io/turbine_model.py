@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
@@ -27,6 +27,9 @@ class BemOptions:
     tau1_const: float = 0.0
     tolerance: float = 1e-6
     max_iter: int = 100
+
+
+BEM_FLAGS = tuple(f.name for f in fields(BemOptions) if f.type == "bool")  # the on/off switches
 
 
 @dataclass
@@ -103,17 +106,7 @@ class TurbineModel:
         }
         out += [f"{k} {v!r}" for k, v in scalars.items()]  # plain floats and ints
         b = self.bem
-        for flag in (
-            "tip_loss",
-            "hub_loss",
-            "tan_ind",
-            "ai_drag",
-            "ti_drag",
-            "skew_model",
-            "curvature",
-            "tower_potential",
-            "tower_drag",
-        ):
+        for flag in BEM_FLAGS:
             out.append(f"{flag} {int(getattr(b, flag))}")
         out.append(f"drivetrain_dof {int(self.drivetrain_dof)}")
         out += [f"skew_factor {b.skew_factor!r}", f"tolerance {b.tolerance!r}", f"max_iter {b.max_iter}"]

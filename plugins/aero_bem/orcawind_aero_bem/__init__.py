@@ -11,23 +11,12 @@ from orcawind.bodies import BodyState, cross, rot_z
 from orcawind.errors import OrcawindError
 from orcawind.io.data import resolve
 from orcawind.io.openfast import read_turbine_model
-from orcawind.io.turbine_model import TurbineModel
+from orcawind.io.turbine_model import BEM_FLAGS, TurbineModel
 from orcawind.libfast import Turbine
 from orcawind.plugins import BackendContext, BackendSpec, hookimpl
 from orcawind.schema import Option
 
-SWITCHES = (
-    "tip_loss",
-    "hub_loss",
-    "tan_ind",
-    "ai_drag",
-    "ti_drag",
-    "skew_model",
-    "curvature",
-    "dbemt_mode",
-    "tower_potential",
-    "tower_drag",
-)
+SWITCHES = (*BEM_FLAGS, "dbemt_mode")  # BEM options a turbine table may set
 OPTIONS = {
     "model": Option(
         "string",
