@@ -40,7 +40,6 @@ SIMULATION = {
 ENVIRONMENT = {
     "gravity": Option("number", 9.81, "gravitational acceleration (the IEA deck's value)", "m/s^2", minimum=0.0),
     "water_density": Option("number", 1025.0, "sea water density", "kg/m^3", positive=True),
-    "water_depth": Option("number", 200.0, "water depth", "m", positive=True),
 }
 WAVES = {
     "kind": Option(
@@ -194,7 +193,6 @@ class Case:
     spectral_radius: float = 0.8
     gravity: float = 9.81
     water_density: float = 1025.0
-    water_depth: float = 200.0
     waves: WaveComponents = field(default_factory=waves.still)
 
     @property
@@ -241,9 +239,8 @@ def apply_override(data: dict, assignment: str, file: str) -> None:
     node[parts[-1]] = value
 
 
-def _choice(role: str, table: dict, file: str, prefix: str, base: dict, name_key: str = "backend") -> Choice:
-    name = base[name_key]
-    spec = plugins.backend(role, name, file, f"{prefix}.{name_key}")
+def _choice(role: str, table: dict, file: str, prefix: str, base: dict) -> Choice:
+    spec = plugins.backend(role, base["backend"], file, f"{prefix}.backend")
     options = check_table(table, spec.options, file, prefix, ignore=tuple(base))
     return Choice(spec, options)
 
@@ -403,7 +400,6 @@ def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
         sim["spectral_radius"],
         environment["gravity"],
         environment["water_density"],
-        environment["water_depth"],
         sea,
     )
 

@@ -21,18 +21,16 @@ class DeckFile:
         except OSError as exc:
             raise DeckError(str(self.path), f"cannot read: {exc.strerror}") from None
 
-    def _find(self, key: str) -> int:
+    def find(self, key: str) -> int:
+        """Index of the line whose second token is `key`."""
         for i, line in enumerate(self.lines):
             tokens = line.split()
             if len(tokens) >= 2 and tokens[1] == key:
                 return i
         raise DeckError(str(self.path), f"key '{key}' not found")
 
-    def raw(self, key: str) -> str:
-        return self.lines[self._find(key)].split()[0]
-
     def number(self, key: str, default: float | None = None) -> float:
-        i = self._find(key)
+        i = self.find(key)
         tok = self.lines[i].split()[0].strip('"')
         if tok.lower() == "default" and default is not None:
             return default
@@ -42,7 +40,7 @@ class DeckFile:
             raise DeckError(str(self.path), f"{key}: expected a number, got '{tok}'", i + 1) from None
 
     def flag(self, key: str) -> bool:
-        i = self._find(key)
+        i = self.find(key)
         tok = self.lines[i].split()[0].strip('"').lower()
         if tok in ("true", "t", "1"):
             return True
@@ -51,7 +49,7 @@ class DeckFile:
         raise DeckError(str(self.path), f"{key}: expected True or False, got '{tok}'", i + 1)
 
     def string(self, key: str) -> str:
-        line = self.lines[self._find(key)].strip()
+        line = self.lines[self.find(key)].strip()
         if line.startswith('"'):
             return line[1 : line.index('"', 1)]
         return line.split()[0]
@@ -61,7 +59,7 @@ class DeckFile:
 
     def rows_after(self, key: str, count: int, columns: int, skip: int = 0) -> np.ndarray:
         """`count` numeric rows after the line of `key`, skipping `skip` lines and comment lines."""
-        i = self._find(key) + 1 + skip
+        i = self.find(key) + 1 + skip
         rows = []
         while len(rows) < count:
             if i >= len(self.lines):
@@ -82,7 +80,7 @@ class DeckFile:
 
     def quoted_list_after(self, key: str, count: int) -> list[str]:
         """The key's own value and the next count-1 lines' first tokens (AeroDyn's AFNames)."""
-        i = self._find(key)
+        i = self.find(key)
         return [self.lines[i + k].split()[0].strip('"') for k in range(count)]
 
 

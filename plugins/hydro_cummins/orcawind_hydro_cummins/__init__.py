@@ -98,7 +98,7 @@ class Cummins:
         self.volume = hd.number("PtfmVol0")
         self.cob = np.array([hd.number("PtfmCOBxt"), hd.number("PtfmCOByt")])
         self.buoyancy = rho * g * self.volume * np.array([0.0, 0.0, 1.0, self.cob[1], -self.cob[0], 0.0])
-        self.preload = np.array([float(hd.lines[hd._find("AddF0") + k].split()[0]) for k in range(6)])
+        self.preload = np.array([float(hd.lines[hd.find("AddF0") + k].split()[0]) for k in range(6)])
         self.hydrostatics = self.hydrostatics + matrix_after(hd, "AddCLin")
         damping = opts["additional_damping"]
         self.linear_damping = (matrix_after(hd, "AddBLin") if damping else np.zeros((6, 6))) + np.diag(
