@@ -36,6 +36,12 @@ SIMULATION = {
     "spectral_radius": Option(
         "number", 0.8, "generalized-alpha high-frequency spectral radius (1: no dissipation)", minimum=0.0
     ),
+    "newton_tolerance": Option(
+        "number",
+        1e-4,
+        "generalized-alpha: Newton stops when its correction is below this fraction of the largest acceleration",
+        positive=True,
+    ),
 }
 ENVIRONMENT = {
     "gravity": Option("number", 9.81, "gravitational acceleration (the IEA deck's value)", "m/s^2", minimum=0.0),
@@ -191,6 +197,7 @@ class Case:
     file: str = ""  # the path as the user gave it, for messages
     integrator: str = "generalized-alpha"
     spectral_radius: float = 0.8
+    newton_tolerance: float = 1e-4
     gravity: float = 9.81
     water_density: float = 1025.0
     waves: WaveComponents = field(default_factory=waves.still)
@@ -398,6 +405,7 @@ def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
         file,
         sim["integrator"],
         sim["spectral_radius"],
+        sim["newton_tolerance"],
         environment["gravity"],
         environment["water_density"],
         sea,

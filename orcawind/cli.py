@@ -29,6 +29,9 @@ def cmd_run(args) -> int:
     case = _load(args)
     out = Path(args.out or case.output_file or f"{case.path.stem}.mcap")
     sim = Simulation(case)
+    if not args.quiet:
+        for note in sim.notes:
+            print(note)
     bar = None if args.quiet else Progress(case.tmax, case.path.name)
     try:
         results = sim.run(out, bar.update if bar else None)

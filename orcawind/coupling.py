@@ -42,6 +42,7 @@ class Simulation:
         self._free = [b for b in case.bodies if b.motion is None]
         self._prescribed = [b for b in case.bodies if b.motion is not None]
         self.system = None
+        self.notes: list[str] = []  # what the backends report about their set-up
         try:
             self._build(case)
             if self._free:
@@ -65,10 +66,14 @@ class Simulation:
         file = case.file
         for i, body in enumerate(case.bodies):
             if body.hydro is not None:
-                ctx = BackendContext(body.name, body.hydro.options, case, case.directory, file, f"bodies[{i}].hydro")
+                ctx = BackendContext(
+                    body.name, body.hydro.options, case, case.directory, file, f"bodies[{i}].hydro", self.notes
+                )
                 self.body_backends.append((f"{body.name}." if many_bodies else "", body.hydro.spec.factory(ctx)))
         for i, turbine in enumerate(case.turbines):
-            ctx = BackendContext(turbine.name, turbine.backend.options, case, case.directory, file, f"turbines[{i}]")
+            ctx = BackendContext(
+                turbine.name, turbine.backend.options, case, case.directory, file, f"turbines[{i}]", self.notes
+            )
             self.turbines.append((f"{turbine.name}." if many_turbines else "", turbine.backend.spec.factory(ctx)))
 
     def _setup_free_bodies(self) -> None:
@@ -93,14 +98,14 @@ class Simulation:
         if case.integrator == "rk4":
             self.integrator = RungeKutta4()
         else:
-            self.integrator = GeneralizedAlpha(case.spectral_radius)
+            self.integrator = GeneralizedAlpha(case.spectral_radius, case.newton_tolerance)
         self._held = [np.zeros(6) for _ in free]
 
     def states(self, t: float) -> dict[str, BodyState]:
         out = {b.name: b.motion.state(t) for b in self.case.bodies if b.motion is not None}
         if self.system is not None:
             s = self.system
-            out.update({b.name: st for b, st in zip(self._free, s.states(s.q, s.qd, s.qdd))})
+            out.update({b.name: st for b, st in zip(self._free, s.states(s.q, s.qd, s.qdd, s.last_kinematics))})
         return out
 
     def _forces(self, t: float, free_states: list[BodyState]) -> list[np.ndarray]:
@@ -175,9 +180,10 @@ class Simulation:
             t_prev = 0.0
             for n in range(1, steps + 1):
                 t = min(n * case.dt_global, case.tmax)
-                held = self.states(t)  # prescribed bodies at t, free ones still at t_n: the paper's lag
-                for _, backend in self.turbines:
-                    backend.advance(t, held)
+                if self.turbines:
+                    held = self.states(t)  # prescribed bodies at t, free ones still at t_n: the paper's lag
+                    for _, backend in self.turbines:
+                        backend.advance(t, held)
                 if self.system is not None:
                     self._hold_turbine_loads()
                     k, c = self._linearization()

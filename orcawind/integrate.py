@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .bodies import BodyState, MassProperties, cross
+from .errors import OrcawindError
 
 # (t, states) -> forces and moments on every free body about its reference point, global frame
 ForceFunction = Callable[[float, list[BodyState]], list[np.ndarray]]
@@ -40,13 +41,17 @@ def rate_matrices(q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray
             [-sp, cp * sr, cp * cr],
         ]
     )
-    e_roll = r[:, 0]
-    e_pitch = np.array([-sy, cy, 0.0])
-    e_yaw = np.array([0.0, 0.0, 1.0])
-    e = np.array([e_roll, e_pitch, e_yaw]).T
-    w_yaw = qd[5] * e_yaw
-    w_yaw_pitch = w_yaw + qd[4] * e_pitch
-    edot = np.array([cross(w_yaw_pitch, e_roll), cross(w_yaw, e_pitch), np.zeros(3)]).T
+    # columns: the roll axis (R's first column), the pitch axis after yaw, the yaw axis
+    e = np.array([[cy * cp, -sy, 0.0], [sy * cp, cy, 0.0], [-sp, 0.0, 1.0]])
+    # d(e_roll)/dt = (yaw' e_z + pitch' e_pitch) x e_roll, d(e_pitch)/dt = yaw' e_z x e_pitch
+    wy, wp = qd[5], qd[4]
+    edot = np.array(
+        [
+            [-wy * sy * cp - wp * cy * sp, -wy * cy, 0.0],
+            [wy * cy * cp - wp * sy * sp, -wy * sy, 0.0],
+            [-wp * cp, 0.0, 0.0],
+        ]
+    )
     return r, e, edot
 
 
@@ -60,7 +65,11 @@ class FreeBody:
     added_mass: np.ndarray  # 6x6, global, constant (A_inf)
 
     def __post_init__(self):
-        self._inertia_body = self.mass.about(np.zeros(3))
+        m, c = self.mass.mass, self.mass.cm
+        self._spatial = np.block(  # rigid-body mass matrix about the reference point, body frame
+            [[m * np.eye(3), -m * skew(c)], [m * skew(c), self.mass.about(np.zeros(3))]]
+        )
+        self._rotation6 = np.zeros((6, 6))
 
     def state(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray | None = None, kin=None) -> BodyState:
         r, e, edot = kin if kin is not None else rate_matrices(q, qd)
@@ -74,19 +83,19 @@ class FreeBody:
         """(Mt, f) with Mt qdd = f: the generalized mass on the coordinates and the right-hand side."""
         r, e, edot = kin if kin is not None else rate_matrices(q, qd)
         w = e @ qd[3:]
-        m = self.mass.mass
-        c = r @ self.mass.cm  # centre of mass from the reference point, global
-        inertia = r @ self._inertia_body @ r.T  # about the reference point, global
-        big = np.zeros((6, 6))
-        big[:3, :3] = m * np.eye(3)
-        big[:3, 3:] = -m * skew(c)
-        big[3:, :3] = m * skew(c)
-        big[3:, 3:] = inertia
-        big += self.added_mass
-        gyro = np.concatenate([m * cross(w, cross(w, c)), cross(w, inertia @ w)])
+        rot = self._rotation6
+        rot[:3, :3] = rot[3:, 3:] = r
+        big = rot @ self._spatial @ rot.T + self.added_mass
+        m_c = r @ (self.mass.mass * self.mass.cm)  # first moment of mass, global
+        inertia = big[3:, 3:] - self.added_mass[3:, 3:]
+        gyro = np.concatenate([cross(w, cross(w, m_c)), cross(w, inertia @ w)])
         mt = big.copy()
         mt[:, 3:] = big[:, 3:] @ e
         return mt, force - gyro - big[:, 3:] @ (edot @ qd[3:])
+
+
+class ConvergenceError(OrcawindError):
+    """The implicit step did not converge."""
 
 
 class BodySystem:
@@ -96,6 +105,7 @@ class BodySystem:
         self.bodies = bodies
         self.q, self.qd = q0.astype(float).copy(), qd0.astype(float).copy()
         self.qdd = np.zeros_like(self.q)
+        self.last_kinematics: list | None = None  # of (q, qd) as the integrator left them, if it knows them
 
     def kinematics(self, q, qd) -> list:
         """R, E and dE/dt of every body, shared by `states` and `system` within an iteration."""
@@ -125,14 +135,13 @@ class GeneralizedAlpha:
     high-frequency dissipation (1: none, second order either way). Newton iterations with an
     iteration matrix from the mass and the backends' stiffness and damping estimates."""
 
-    def __init__(self, rho_inf: float = 0.8, tolerance: float = 1e-8, max_iter: int = 20):
+    def __init__(self, rho_inf: float = 0.8, tolerance: float = 1e-4, max_iter: int = 20):
         self.am = (2 * rho_inf - 1) / (rho_inf + 1)
         self.af = rho_inf / (rho_inf + 1)
         self.gamma = 0.5 - self.am + self.af
         self.beta = 0.25 * (1 - self.am + self.af) ** 2
         self.tolerance, self.max_iter = tolerance, max_iter
         self.iterations = 0
-        self._started = False
         self._mt_f = None
 
     def start(self, system: BodySystem, t: float, forces: ForceFunction) -> None:
@@ -144,26 +153,33 @@ class GeneralizedAlpha:
     def step(
         self, system: BodySystem, t: float, h: float, forces: ForceFunction, stiffness: np.ndarray, damping: np.ndarray
     ) -> None:
+        """Modified Newton on the step's end accelerations; converged when the last correction is below
+        `tolerance` times the largest acceleration (the step's truncation error is far larger)."""
         am, af, g, b = self.am, self.af, self.gamma, self.beta
         q0, qd0, a0 = system.q, system.qd, system.qdd
         mt0, f0 = self._mt_f
+        q_known = q0 + h * qd0 + h * h * (0.5 - b) * a0
+        qd_known = qd0 + h * (1 - g) * a0
+        history = am * mt0 @ a0 - af * f0
+        inverse = np.linalg.inv((1 - am) * mt0 + (1 - af) * (b * h * h * stiffness + g * h * damping))
         a = a0.copy()
         self.iterations = 0
-        while self.iterations < self.max_iter:
+        while True:
             self.iterations += 1
-            q = q0 + h * qd0 + h * h * ((0.5 - b) * a0 + b * a)
-            qd = qd0 + h * ((1 - g) * a0 + g * a)
+            q, qd = q_known + h * h * b * a, qd_known + h * g * a
             kin = system.kinematics(q, qd)  # trial states carry no accelerations: forces do not use them
             mt, f = system.system(q, qd, forces(t + h, system.states(q, qd, None, kin)), kin)
-            residual = (1 - am) * mt @ a + am * mt0 @ a0 - (1 - af) * f - af * f0
-            jac = (1 - am) * mt + (1 - af) * (b * h * h * stiffness + g * h * damping)
-            delta = np.linalg.solve(jac, residual)
-            a = a - delta
+            delta = inverse @ ((1 - am) * mt @ a - (1 - af) * f + history)
             if np.abs(delta).max() <= self.tolerance * max(np.abs(a).max(), 1e-3):
-                break  # the last evaluation, a hair from the answer, serves as the step's end state
-        system.q = q0 + h * qd0 + h * h * ((0.5 - b) * a0 + b * a)
-        system.qd = qd0 + h * ((1 - g) * a0 + g * a)
-        system.qdd = a
+                break  # the evaluated state, within tolerance of the answer, is the step's end
+            if self.iterations == self.max_iter:
+                raise ConvergenceError(
+                    f"generalized-alpha: no convergence in {self.max_iter} Newton iterations at t = {t + h:g} s "
+                    f"(last correction {np.abs(delta).max():.3g}); try a smaller dt_global"
+                )
+            a = a - delta
+        system.q, system.qd, system.qdd = q, qd, a
+        system.last_kinematics = kin
         self._mt_f = (mt, f)
 
 

@@ -56,6 +56,10 @@ class BackendContext:
     case_dir: Path
     file: str = ""  # the case file and the table of the options, for error messages
     prefix: str = ""
+    notes: list[str] = field(default_factory=list)  # what the user should know about the set-up, shown by `run`
+
+    def note(self, message: str) -> None:
+        self.notes.append(f"{self.prefix or self.name}: {message}")
 
     def error(self, key: str, message: str) -> CaseError:
         """A CaseError naming this backend's table and `key`."""

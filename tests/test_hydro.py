@@ -244,7 +244,7 @@ def test_malformed_wamit_files(tmp_path, suffix, edit, expected):
 def test_mean_drift_offsets_the_platform(tmp_path, frequency_domain):
     """A regular wave (H 4 m, T 8 s) pushes the platform downwave by a^2 T_11(omega) / K_surge, with T_11 the
     mean-drift coefficient on the diagonal of the deck's QTF (.12d)."""
-    from orcawind.io.wamit import read_qtf_diagonal
+    from orcawind.io.wamit import read_qtf
 
     mass, _, stiffness, _, _ = frequency_domain
     rest = static_equilibrium(mass, stiffness)
@@ -256,7 +256,8 @@ def test_mean_drift_offsets_the_platform(tmp_path, frequency_domain):
         tmax=900.0,
     )
     result = run_case(tmp_path, case)
-    omega, t = read_qtf_diagonal(HYDRO.with_suffix(".12d"), RHO, G)
+    qtf = read_qtf(HYDRO.with_suffix(".12d"), RHO, G)
+    omega, t = qtf.omega, qtf.mean_drift
     expected = 2.0**2 * np.interp(2 * np.pi / 8.0, omega, t[:, 0]) / STIFFNESS[0]
     late = result["Time"] > 600
     assert abs(result["PtfmSurge"][late].mean() / expected - 1) < 0.02
@@ -314,3 +315,60 @@ def test_wave_record_from_an_openfast_output():
     n = min(len(t_out), len(t_rec))
     assert np.allclose(t_out[:n], t_rec[:n]) and n > 20000
     assert np.allclose(eta_out[:n], eta_rec[:n], atol=1e-5)
+
+
+def test_state_space_radiation_follows_the_convolution(tmp_path):
+    """The state-space realization of the radiation kernel moves the platform as the direct convolution
+    does: a combined heave and pitch decay, within 2 % of the initial offsets; its misfit is reported."""
+    from casebuild import cli, write_case
+
+    case = platform_case(initial="[0, 0, 2.0, 0, 3.0, 0]", tmax=200.0)
+    convolution = run_case(tmp_path, case)
+    state_space = run_case(tmp_path, case.replace("[bodies.hydro]", '[bodies.hydro]\nradiation = "state-space"'))
+    assert np.abs(state_space["PtfmHeave"] - convolution["PtfmHeave"]).max() < 0.02 * 2.0
+    assert np.abs(state_space["PtfmPitch"] - convolution["PtfmPitch"]).max() < 0.02 * 3.0
+    path = write_case(tmp_path, case.replace("[bodies.hydro]", '[bodies.hydro]\nradiation = "state-space"'))
+    run = cli("run", str(path), "--tmax", "1", "--out", str(tmp_path / "ss.mcap"))
+    assert run.returncode == 0, run.stderr
+    note = next(line for line in run.stdout.splitlines() if "radiation state space" in line)
+    misfit = float(note.split("misfit")[1].split("%")[0])
+    assert 0 < misfit <= 3.0, note
+
+
+def qtf_row(period_1: float, period_2: float, dof: int) -> complex:
+    """The raw .12d entry (Re + i Im, nondimensional) for a period pair, read here from the file's text."""
+    for line in HYDRO.with_suffix(".12d").read_text().splitlines():
+        v = [float(x) for x in line.split()]
+        if int(v[4]) == dof and v[2] == v[3] == 0.0:
+            if abs(v[0] - period_1) < 1e-3 and abs(v[1] - period_2) < 1e-3:
+                return complex(v[7], v[8])
+            if abs(v[0] - period_2) < 1e-3 and abs(v[1] - period_1) < 1e-3:
+                return complex(v[7], -v[8])
+    raise LookupError((period_1, period_2, dof))
+
+
+@pytest.mark.parametrize("grid", [0.1, 2 * np.pi / (0.1 * 600)], ids=["direct", "fft"])
+def test_full_qtf_of_a_bichromatic_sea(grid):
+    """Two waves a1 = 1 m at 0.5 rad/s and a2 = 0.7 m at 0.6 rad/s (WAMIT frequencies): the full-QTF surge
+    force has the mean a1^2 T11 + a2^2 T22 and an oscillation at 0.1 rad/s of amplitude 2 a1 a2 |T12|,
+    with T from the file's rows (rho g L scaling). Both the direct sums and the FFT comb."""
+    from orcawind_hydro_cummins.excitation import WaveLoads
+
+    from orcawind.environment.waves import WaveComponents
+    from orcawind.io.wamit import read_qtf
+
+    w = np.array([0.5, 0.6])
+    a = np.array([1.0, 0.7])
+    sea = WaveComponents(w, a, np.array([0.3, 1.1]))
+    loads = WaveLoads(sea, None, "full", read_qtf(HYDRO.with_suffix(".12d"), RHO, G))
+    count = int(round(2 * np.pi / 0.1 / grid))  # one difference period
+    surge = loads.table(grid, count)[:, 1]
+    t11, t22, t12 = (
+        RHO * G * qtf_row(2 * np.pi / x, 2 * np.pi / y, 1) for x, y in ((0.5, 0.5), (0.6, 0.6), (0.6, 0.5))
+    )
+    mean = a[0] ** 2 * t11.real + a[1] ** 2 * t22.real
+    amplitude = 2 * a[0] * a[1] * abs(t12)
+    assert abs(surge.mean() / mean - 1) < 1e-3
+    assert abs((surge.max() - surge.min()) / 2 / amplitude - 1) < 2e-3
+    newman = WaveLoads(sea, None, "newman", read_qtf(HYDRO.with_suffix(".12d"), RHO, G)).table(grid, count)[:, 1]
+    assert abs(newman.mean() / mean - 1) < 1e-3  # the same mean drift; Newman's oscillation is an approximation

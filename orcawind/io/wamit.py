@@ -160,21 +160,62 @@ def read_hydrostatics(path: Path, rho: float, g: float, ulen: float = 1.0) -> np
     return c
 
 
-def read_qtf_diagonal(
-    path: Path, rho: float, g: float, ulen: float = 1.0, heading: float = 0.0
-) -> tuple[np.ndarray, np.ndarray]:
-    """The mean-drift coefficients T_ii (omega, 6), real, per unit amplitude squared (N/m^2, N m/m^2),
-    from the diagonal (equal periods, both headings `heading` deg) of a difference-frequency QTF file
-    (.12d: PER1 PER2 BETA1 BETA2 I MOD PHA RE IM; second-order forces scale as rho g L^m, m = 1 for
-    forces, 2 for moments)."""
+@dataclass
+class QuadraticTransfer:
+    """The difference-frequency QTF T(omega_i, omega_j) at one heading, Hermitian (T_ji = conj T_ij),
+    per unit amplitude squared (N/m^2, N m/m^2): F(t) = Re sum_ij A_i conj(A_j) T_ij e^{i (w_i - w_j) t}."""
+
+    omega: np.ndarray  # rad/s, increasing
+    values: np.ndarray  # (n, n, 6) complex
+
+    @property
+    def mean_drift(self) -> np.ndarray:
+        """T_ii (n, 6), real: the mean drift per unit amplitude squared."""
+        return np.real(np.einsum("iik->ik", self.values))
+
+    def at(self, omega: np.ndarray, difference: np.ndarray) -> np.ndarray:
+        """T(omega + difference, omega) (len(omega), 6), bilinear in frequency, zero outside the table."""
+        index = np.arange(len(self.omega), dtype=float)
+        hi = np.interp(omega + difference, self.omega, index, left=np.nan, right=np.nan)
+        lo = np.interp(omega, self.omega, index, left=np.nan, right=np.nan)
+        inside = np.isfinite(hi) & np.isfinite(lo)
+        out = np.zeros((len(omega), 6), complex)
+        hi, lo = hi[inside], lo[inside]
+        i0 = np.minimum(np.floor(hi).astype(int), len(self.omega) - 2)
+        j0 = np.minimum(np.floor(lo).astype(int), len(self.omega) - 2)
+        fi, fj = (hi - i0)[:, None], (lo - j0)[:, None]
+        t = self.values
+        out[inside] = (
+            (1 - fi) * (1 - fj) * t[i0, j0]
+            + fi * (1 - fj) * t[i0 + 1, j0]
+            + (1 - fi) * fj * t[i0, j0 + 1]
+            + fi * fj * t[i0 + 1, j0 + 1]
+        )
+        return out
+
+
+def read_qtf(path: Path, rho: float, g: float, ulen: float = 1.0, heading: float = 0.0) -> QuadraticTransfer:
+    """A difference-frequency QTF file (.12d: PER1 PER2 BETA1 BETA2 I MOD PHA RE IM, one triangle or
+    both) at the heading `heading` deg for both waves; second-order loads scale as rho g L^m, m = 1 for
+    forces, 2 for moments. Pairs missing from both triangles are zero (a file holding only the
+    diagonal serves Newman's approximation)."""
     rows = _rows(path, (9,), "second-order (QTF)")
-    diagonal: dict[float, np.ndarray] = {}
+    entries: dict[tuple[float, float], np.ndarray] = {}
     for line, v in rows:
-        if v[0] != v[1] or v[2] != heading or v[3] != heading or v[0] <= 0:
+        if v[2] != heading or v[3] != heading:
             continue
+        if v[0] <= 0 or v[1] <= 0:
+            raise DeckError(str(path), f"periods must be positive, got {v[0]:g} and {v[1]:g}", line)
         i = _index(v[4], path, line)
-        diagonal.setdefault(v[0], np.zeros(6))[i] = v[7] * rho * g * ulen ** (1 + _rotational(i))
-    if len(diagonal) < 2:
+        scale = rho * g * ulen ** (1 + _rotational(i))
+        entries.setdefault((v[0], v[1]), np.zeros(6, complex))[i] = complex(v[7], v[8]) * scale
+    periods = sorted({p for pair in entries for p in pair}, reverse=True)
+    if not any(a == b for a, b in entries) or len(periods) < 2:
         raise DeckError(str(path), f"fewer than two diagonal (equal-period) rows at heading {heading:g} deg")
-    periods = sorted(diagonal, reverse=True)
-    return np.array([2 * np.pi / p for p in periods]), np.array([diagonal[p] for p in periods])
+    where = {p: k for k, p in enumerate(periods)}
+    values = np.zeros((len(periods), len(periods), 6), complex)
+    for (a, b), t in entries.items():
+        values[where[a], where[b]] = t
+        if (b, a) not in entries:
+            values[where[b], where[a]] = np.conj(t)
+    return QuadraticTransfer(np.array([2 * np.pi / p for p in periods]), values)
