@@ -137,11 +137,15 @@ TURBINE = {
     "body": Option("string", doc="the body the tower stands on"),
     "backend": Option("string", "bem", "turbine backend (`orcawind plugins` lists them)"),
 }
+MOORING = {
+    "name": Option("string", "mooring", "prefix of its channels when a case has several moorings"),
+    "backend": Option("string", "lumped", "mooring backend (`orcawind plugins` lists them)"),
+}
 OUTPUT = {
     "file": Option("string", "", "MCAP recording; default `<case name>.mcap` in the working directory"),
     "channels": Option("strings", [], "channels to record and summarise; empty = all"),
 }
-SECTIONS = ("simulation", "environment", "bodies", "turbines", "output")
+SECTIONS = ("simulation", "environment", "bodies", "turbines", "mooring", "output")
 
 
 @dataclass
@@ -183,6 +187,12 @@ class Turbine:
 
 
 @dataclass
+class Mooring:
+    name: str
+    backend: Choice
+
+
+@dataclass
 class Case:
     path: Path
     data: dict  # the resolved TOML data (defaults filled in), stored with every recording
@@ -201,6 +211,7 @@ class Case:
     gravity: float = 9.81
     water_density: float = 1025.0
     waves: WaveComponents = field(default_factory=waves.still)
+    moorings: list[Mooring] = field(default_factory=list)
 
     @property
     def directory(self) -> Path:
@@ -386,6 +397,16 @@ def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
         base["controller"] = None  # handled above, not a turbine-backend option
         turbine = _choice("turbine", raw, file, prefix, base)
         turbines.append(Turbine(t["name"], t["body"], turbine, controller))
+    moorings = []
+    raw_moorings = data.get("mooring", [])
+    for i, raw in enumerate([raw_moorings] if isinstance(raw_moorings, dict) else raw_moorings):
+        prefix = "mooring" if isinstance(raw_moorings, dict) else f"mooring[{i}]"
+        if not isinstance(raw, dict):
+            raise CaseError(file, prefix, f"expected a table, got {raw!r}")
+        base = check_table({k: raw[k] for k in MOORING if k in raw}, MOORING, file, prefix)
+        moorings.append(Mooring(base["name"], _choice("mooring", raw, file, prefix, base)))
+    if len({m.name for m in moorings}) != len(moorings):
+        raise CaseError(file, "mooring", "several moorings need distinct names")
     out = check_table(data.get("output", {}), OUTPUT, file, "output")
 
     resolved = copy.deepcopy(data)
@@ -409,6 +430,7 @@ def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
         environment["gravity"],
         environment["water_density"],
         sea,
+        moorings,
     )
 
 

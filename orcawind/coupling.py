@@ -70,6 +70,11 @@ class Simulation:
                     body.name, body.hydro.options, case, case.directory, file, f"bodies[{i}].hydro", self.notes
                 )
                 self.body_backends.append((f"{body.name}." if many_bodies else "", body.hydro.spec.factory(ctx)))
+        for i, mooring in enumerate(case.moorings):
+            where = "mooring" if len(case.moorings) == 1 else f"mooring[{i}]"
+            ctx = BackendContext(mooring.name, mooring.backend.options, case, case.directory, file, where, self.notes)
+            prefix = f"{mooring.name}." if len(case.moorings) > 1 else ""
+            self.body_backends.append((prefix, mooring.backend.spec.factory(ctx)))
         for i, turbine in enumerate(case.turbines):
             ctx = BackendContext(
                 turbine.name, turbine.backend.options, case, case.directory, file, f"turbines[{i}]", self.notes

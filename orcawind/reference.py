@@ -19,10 +19,13 @@ def case_reference() -> str:
     ]
     sections = [
         ("[simulation]", "simulation.", case.SIMULATION),
+        ("[environment]", "environment.", case.ENVIRONMENT),
+        ("[environment.waves]", "environment.waves.", case.WAVES),
         ("[environment.wind]", "environment.wind.", case.WIND),
         ("[[bodies]]", "bodies[].", case.BODY),
         ("[bodies.motion] -- prescribed motion (all zero: the body is held fixed)", "bodies[].motion.", case.MOTION),
         ("[[turbines]]", "turbines[].", case.TURBINE),
+        ("[mooring] (or [[mooring]] for several)", "mooring.", case.MOORING),
         ("[output]", "output.", case.OUTPUT),
     ]
     for title, prefix, schema in sections:

@@ -1,11 +1,255 @@
-"""Lumped-mass mooring lines, points, clump weights and winches (issue #5).
+"""The `lumped` mooring backend: lumped-mass lines (liblumped) from a MoorDyn input file.
 
-Registered now so that the plugin layout is complete; it provides no backend yet.
-"""
+Fixed points are anchors; Vessel, Coupled and BodyN points ride on bodies of the case (their
+coordinates in the body frame, about its reference point); Free points are solved (connections,
+clump weights, buoys). The lines step with the host: every trial state of the host's Newton
+iterations is a trial step of the lines from the committed state, and the dynamic stiffness of the
+fairleads goes to the host's iteration matrix."""
 
-from orcawind.plugins import BackendSpec, hookimpl
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+
+from orcawind.bodies import BodyState, cross
+from orcawind.errors import DeckError
+from orcawind.integrate import skew
+from orcawind.io.data import resolve
+from orcawind.io.moordyn import MoorDynFile, read_moordyn
+from orcawind.io.openfast import DeckFile
+from orcawind.plugins import BackendContext, BackendSpec, hookimpl
+from orcawind.schema import Option
+
+from .native import COUPLED, EXPLICIT, FIXED, FREE, IMPLICIT, Environment, LineSpec, LumpedSystem, PointSpec
+
+OPTIONS = {
+    "file": Option(
+        "string",
+        "rosco:IEA-15-240-RWT-UMaineSemi",
+        "MoorDyn input file (relative to the case), or `rosco:NAME` for the MooringFile of that OpenFAST deck",
+    ),
+    "body": Option(
+        "string", "", "the body Vessel and Coupled points ride on; default the first free body, else the first"
+    ),
+    "depth": Option(
+        "number", None, "water depth; default the file's WtrDpth, else the OpenFAST deck's", "m", positive=True
+    ),
+    "scheme": Option(
+        "string",
+        "implicit",
+        "line dynamics: `implicit` (generalized-alpha at the host step) or `explicit` (RK2 sub-steps)",
+        choices=("implicit", "explicit"),
+    ),
+    "spectral_radius": Option("number", 0.8, "implicit: generalized-alpha spectral radius", minimum=0.0),
+    "tolerance": Option("number", 1e-6, "implicit: Newton's node position tolerance", "m", positive=True),
+    "substep": Option("number", None, "explicit: largest sub-step; default the file's dtM", "s", positive=True),
+    "statics": Option("bool", True, "solve the static equilibrium of the lines before the run"),
+    "current": Option("vector", [0.0, 0.0, 0.0], "uniform current velocity", "m/s", length=3),
+}
+ANCHORED = ("fixed", "anchor")
+MOVING = ("vessel", "coupled")
+
+
+def mooring_file(option: str, case_dir: Path) -> tuple[Path, Path | None]:
+    """The MoorDyn file, and the OpenFAST deck it came from (for the water depth), if any."""
+    path = resolve(option, case_dir)
+    if path.suffix == ".fst":
+        return DeckFile(path).file("MooringFile"), path
+    return path, None
+
+
+class Lumped:
+    def __init__(self, ctx: BackendContext):
+        case, opts = ctx.case, ctx.options
+        path, deck = mooring_file(opts["file"], ctx.case_dir)
+        if not path.is_file():
+            raise ctx.error("file", f"no such MoorDyn file {str(path)!r}")
+        md = read_moordyn(path)
+        self.file = md
+        depth = opts["depth"] or md.option("WtrDpth") or (DeckFile(deck).number("WtrDpth") if deck else None)
+        if depth is None:
+            raise ctx.error("depth", f"{path} gives no WtrDpth; set the water depth here")
+        self.bodies = self._point_bodies(md, ctx)
+        states = {b.name: BodyState(position=b.position.copy()) for b in case.bodies}
+        points = []
+        for p in md.points.values():
+            kind = FIXED if p.attachment in ANCHORED else FREE if p.attachment in ("free", "connect") else COUPLED
+            position = np.array(p.position, float)
+            if kind == COUPLED:
+                position = states[self.bodies[p.id]].position + position
+            if kind == FIXED and position[2] < -depth - 1e-6:
+                raise DeckError(
+                    str(path), f"point {p.id} lies {-position[2]:g} m deep, below the seabed at {depth:g} m", p.line
+                )
+            points.append(PointSpec(kind, tuple(position), p.mass, p.volume, p.drag_area, p.added_mass))
+        ids = list(md.points)
+        lines = []
+        for line in md.lines:
+            t = md.line_types[line.type]
+            a, b = (
+                np.array(points[ids.index(line.point_a)].position),
+                np.array(points[ids.index(line.point_b)].position),
+            )
+            stretch = np.linalg.norm(b - a) / line.length - 1
+            if stretch > 0.05 and all(points[ids.index(i)].kind != FREE for i in (line.point_a, line.point_b)):
+                raise DeckError(
+                    str(path),
+                    f"line {line.id} cannot reach between its ends: {np.linalg.norm(b - a):.1f} m apart, "
+                    f"{line.length:g} m long (a {100 * stretch:.0f} % stretch)",
+                    line.line,
+                )
+            lines.append(
+                LineSpec(
+                    ids.index(line.point_a), ids.index(line.point_b), line.segments, line.length, t.diameter,
+                    t.mass_per_length, t.ea, t.damping, t.cd, t.ca, t.cd_axial, t.ca_axial,
+                )
+            )  # fmt: skip
+        env = Environment(
+            case.gravity,
+            case.water_density,
+            depth,
+            md.option("kbot", 3.0e6),
+            md.option("cbot", 3.0e5),
+            tuple(opts["current"]),
+        )
+        self.system = LumpedSystem(env, points, lines)
+        substep = opts["substep"] or md.option("dtM", 1e-3)
+        if opts["scheme"] == "explicit":
+            self.system.set_scheme(EXPLICIT, substep, opts["tolerance"])
+        else:
+            self.system.set_scheme(IMPLICIT, opts["spectral_radius"], opts["tolerance"])
+        self.statics = opts["statics"]
+        self.ids = ids
+        self.local = {p.id: np.array(p.position, float) for p in md.points.values() if p.id in self.bodies}
+        self.coupled = [ids[i] for i in self.system.coupled]  # point ids in the system's order
+        # FAIRTEN at the end on a body (end B when both or neither are), ANCHTEN at the other
+        self.fairlead_end = [int(points[ids.index(line.point_a)].kind != COUPLED) for line in md.lines]
+        self.dt = case.dt_global
+        self._arms = {pid: self.local[pid].copy() for pid in self.coupled}
+        self.weight = sum(line.length * (md.line_types[line.type].mass_per_length) for line in md.lines) * case.gravity
+        self._time = 0.0
+        self._trial = None  # (t, positions, velocities) of the last trial step
+        self._loads: dict[str, np.ndarray] = {}
+
+    @staticmethod
+    def _point_bodies(md: MoorDynFile, ctx: BackendContext) -> dict[int, str]:
+        """Which body each moving point rides on."""
+        case = ctx.case
+        names = [b.name for b in case.bodies]
+        default = ctx.options["body"] or next((b.name for b in case.bodies if b.motion is None), names[0])
+        if default not in names:
+            raise ctx.error("body", f"no body named {default!r} (bodies: {', '.join(names)})")
+        out = {}
+        for p in md.points.values():
+            if p.attachment in MOVING:
+                out[p.id] = default
+            elif p.attachment.startswith("body"):
+                k = int(p.attachment[4:])
+                if not 1 <= k <= len(names):
+                    raise DeckError(
+                        str(md.path), f"point {p.id}: {p.attachment} but the case has {len(names)} bodies", p.line
+                    )
+                out[p.id] = names[k - 1]
+        return out
+
+    # --- the host's interface ------------------------------------------------------------------
+    def _kinematics(self, bodies: Mapping[str, BodyState]) -> tuple[np.ndarray, np.ndarray]:
+        x, v = np.zeros((len(self.coupled), 3)), np.zeros((len(self.coupled), 3))
+        for k, pid in enumerate(self.coupled):
+            s = bodies[self.bodies[pid]]
+            arm = self._arms[pid] = s.orientation @ self.local[pid]
+            x[k] = s.position + arm
+            v[k] = s.velocity + cross(s.angular_velocity, arm)
+        return x, v
+
+    def _body_loads(self, bodies: Mapping[str, BodyState]) -> dict[str, np.ndarray]:
+        forces = self.system.coupled_forces()
+        out = {}
+        for k, pid in enumerate(self.coupled):
+            arm = bodies[self.bodies[pid]].orientation @ self.local[pid]
+            load = out.setdefault(self.bodies[pid], np.zeros(6))
+            load[:3] += forces[k]
+            load[3:] += cross(arm, forces[k])
+        return out
+
+    def initialize(self, t0: float, bodies: Mapping[str, BodyState]) -> None:
+        x, v = self._kinematics(bodies)
+        self.system.set_coupled(x, v)
+        if self.statics:
+            self.residual = self.system.statics(1e-9 * self.weight, 1000)
+        self._time = t0
+        self._loads = self._body_loads(bodies)
+
+    def trial_loads(self, t: float, bodies: Mapping[str, BodyState]) -> dict[str, np.ndarray]:
+        if t <= self._time:  # the committed state itself (an integrator's start)
+            return self._loads
+        x, v = self._kinematics(bodies)
+        self.system.set_coupled(x, v)
+        self.system.step(t - self._time, commit=False)
+        self._trial = (t, x, v)
+        return self._body_loads(bodies)
+
+    def advance(self, t: float, bodies: Mapping[str, BodyState]) -> None:
+        x, v = self._kinematics(bodies)
+        trial = self._trial
+        if trial is not None and trial[0] == t and np.array_equal(trial[1], x) and np.array_equal(trial[2], v):
+            self.system.commit()  # the host's last trial was this state
+        else:
+            self.system.set_coupled(x, v)
+            self.system.step(t - self._time, commit=True)
+        self._trial = None
+        self._time = t
+        self._loads = self._body_loads(bodies)
+
+    def linearization(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """Each body's 6 x 6 stiffness, from its fairleads' dynamic stiffness over a host step: a
+        fairlead moves by G dq = dx - [arm]x dtheta, and its force turns with the arm."""
+        k3 = self.system.coupled_stiffness(dynamic=True, h=self.dt)
+        forces = self.system.coupled_forces()
+        g = [np.hstack([np.eye(3), -skew(self._arms[pid])]) for pid in self.coupled]
+        out: dict[str, np.ndarray] = {}
+        for i, pid in enumerate(self.coupled):
+            body = self.bodies[pid]
+            row = sum(
+                k3[3 * i : 3 * i + 3, 3 * j : 3 * j + 3] @ g[j]
+                for j, qid in enumerate(self.coupled)
+                if self.bodies[qid] == body
+            )
+            k6 = out.setdefault(body, np.zeros((6, 6)))
+            k6[:3] += row
+            k6[3:] += skew(self._arms[pid]) @ row
+            k6[3:, 3:] -= skew(forces[i]) @ skew(self._arms[pid])
+        return {body: (k6, np.zeros((6, 6))) for body, k6 in out.items()}
+
+    def loads(self) -> dict[str, np.ndarray]:
+        return self._loads
+
+    def outputs(self) -> dict[str, float]:
+        out = {}
+        for i, end in enumerate(self.fairlead_end):
+            a, b = self.system.line_end_forces(i)
+            fair, anchor = (b, a) if end else (a, b)
+            out[f"FAIRTEN{i + 1}"] = float(np.linalg.norm(fair))
+            out[f"ANCHTEN{i + 1}"] = float(np.linalg.norm(anchor))
+        return out
+
+    def units(self) -> dict[str, str]:
+        return {k: "N" for k in self.outputs()}
+
+    def finalize(self) -> None:
+        pass
 
 
 @hookimpl
 def orcawind_backends() -> list[BackendSpec]:
-    return []
+    return [
+        BackendSpec(
+            "lumped",
+            "mooring",
+            Lumped,
+            OPTIONS,
+            "Lumped-mass mooring lines from a MoorDyn input file, stepped implicitly with the host",
+        )
+    ]

@@ -1,0 +1,6 @@
+# The native parts of the orcawind wheel: libfast (the turbine) and liblumped (the mooring lines).
+# Each folder also builds on its own.
+cmake_minimum_required(VERSION 3.18)
+project(orcawind_native LANGUAGES CXX)
+add_subdirectory(libfast)
+add_subdirectory(plugins/mooring_lumped/native)

@@ -1,0 +1,137 @@
+/*
+ * lumped.h -- the whole public ABI of liblumped, orcawind's lumped-mass
+ * mooring solver.
+ *
+ * A mooring system is points and lines. Points are fixed (anchors),
+ * coupled (fairleads: the host moves them) or free (connections, clump
+ * weights, buoys). A line runs between two points as N segments whose
+ * N - 1 inner nodes carry the line's lumped mass, added mass, weight,
+ * buoyancy, Morison drag and seabed contact; its end nodes are the points,
+ * which receive the line's half-segment mass and loads.
+ *
+ * Life cycle:
+ *
+ *   lm_create                 points, lines, environment -> a system
+ *   lm_set_coupled            where the host puts the coupled points
+ *   lm_statics                static equilibrium of every free node
+ *   lm_step(h, commit)        advance from the committed state by h; a
+ *                             step with commit = 0 is a trial (the host's
+ *                             Newton iterations), commit = 1 keeps it
+ *   lm_coupled_forces / lm_coupled_stiffness / lm_line_* / lm_point_*
+ *   lm_destroy
+ *
+ * Frames and units: SI, global frame with z up and the still-water level at
+ * z = 0, the seabed at z = -depth.
+ *
+ * Every function returns an lm_status; on error the message is kept in the
+ * system (lm_last_error). Nothing here calls exit() or abort().
+ */
+#ifndef LUMPED_H
+#define LUMPED_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* cffi-begin */
+#define LM_VERSION_MAJOR 0
+#define LM_VERSION_MINOR 1
+
+typedef enum {
+    LM_OK = 0,
+    LM_ERR_ARGUMENT = 1,      /* a bad value or index */
+    LM_ERR_NOT_CONVERGED = 2, /* statics or a step's Newton iterations */
+    LM_ERR_DIVERGED = 3       /* non-finite state */
+} lm_status;
+
+typedef enum { LM_POINT_FIXED = 0, LM_POINT_COUPLED = 1, LM_POINT_FREE = 2 } lm_point_kind;
+
+typedef enum {
+    LM_IMPLICIT = 0, /* generalized-alpha at the host's step, Newton on a sparse LDL^T */
+    LM_EXPLICIT = 1  /* second-order Runge-Kutta sub-steps of at most `parameter` s */
+} lm_scheme;
+
+typedef struct {
+    double gravity;          /* m/s^2 */
+    double water_density;    /* kg/m^3 */
+    double depth;            /* m, the seabed at z = -depth */
+    double seabed_stiffness; /* Pa/m, per contact area (MoorDyn's kbot) */
+    double seabed_damping;   /* Pa s/m (MoorDyn's cbot) */
+    double current[3];       /* m/s, uniform */
+} lm_environment;
+
+typedef struct {
+    int kind;           /* lm_point_kind */
+    double position[3]; /* m, global */
+    double mass;        /* kg, a clump weight */
+    double volume;      /* m^3, displaced: buoyancy */
+    double drag_area;   /* m^2, Cd A for the point's own drag */
+    double added_mass;  /* Ca: added mass rho Ca volume */
+} lm_point;
+
+typedef struct {
+    int point_a, point_b;   /* point indices; node 0 is at point_a */
+    int segments;           /* N >= 1 */
+    double length;          /* m, unstretched */
+    double diameter;        /* m, volume-equivalent */
+    double mass_per_length; /* kg/m, in air */
+    double ea;              /* N, axial stiffness */
+    double damping;         /* BA in N s; negative: a damping ratio -BA of the segment's critical damping */
+    double cd, ca;          /* transverse drag and added-mass coefficients */
+    double cd_axial, ca_axial;
+} lm_line;
+
+/* An opaque mooring system. */
+typedef struct lm_system lm_system;
+
+/* A new system, or NULL with the reason in `error` (error_size bytes). */
+lm_system* lm_create(const lm_environment* environment, const lm_point* points, int point_count,
+                     const lm_line* lines, int line_count, char* error, int error_size);
+void lm_destroy(lm_system* system);
+const char* lm_last_error(const lm_system* system);
+
+/* Time integration: the scheme, generalized-alpha's spectral radius (implicit) or the largest
+ * sub-step in s (explicit), and the implicit scheme's Newton position tolerance in m. */
+int lm_set_scheme(lm_system* system, int scheme, double parameter, double tolerance);
+
+/* Positions and velocities of the coupled points (3 each, in point order) at the end of the next
+ * step; the step interpolates linearly from the committed ones. Before the first step, they are
+ * also the committed ones. */
+int lm_set_coupled(lm_system* system, const double* positions, const double* velocities);
+int lm_coupled_count(const lm_system* system);
+
+/* Static equilibrium of every free node (line nodes and free points) for the coupled points where
+ * they are; the largest remaining force, in N, goes to `residual`. Velocities become zero. */
+int lm_statics(lm_system* system, double tolerance, int max_iterations, double* residual);
+
+/* Advance from the committed state by h seconds. commit = 0: a trial (the next call starts again
+ * from the committed state); commit = 1: the result becomes the committed state. */
+int lm_step(lm_system* system, double h, int commit);
+/* Keep the last trial step as the committed state (no new computation). */
+int lm_commit(lm_system* system);
+
+/* Force of the mooring on each coupled point (3 each, N, global) in the last step's end state. */
+int lm_coupled_forces(const lm_system* system, double* forces);
+
+/* d(force on the coupled points) / d(their positions), negated: (3 n) x (3 n) row-major, with the
+ * free nodes in equilibrium (dynamic = 0) or responding within one step of h (dynamic = 1). */
+int lm_coupled_stiffness(lm_system* system, int dynamic, double h, double* stiffness);
+
+/* Node positions (3 (N + 1)), segment tensions (N) of a line; a point's position and velocity. */
+int lm_line_nodes(const lm_system* system, int line, double* positions);
+int lm_line_tensions(const lm_system* system, int line, double* tensions);
+/* The force a line exerts on its end points (3 each, N, global): end tension, and the weight, drag,
+ * seabed reaction and inertia of the half segment lumped there (OpenFAST's FAIRTEN / ANCHTEN are
+ * their magnitudes). */
+int lm_line_end_forces(const lm_system* system, int line, double* end_a, double* end_b);
+int lm_point_state(const lm_system* system, int point, double* position, double* velocity);
+
+/* Newton iterations of the last step, or iterations of the last statics. */
+int lm_iterations(const lm_system* system);
+/* cffi-end */
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

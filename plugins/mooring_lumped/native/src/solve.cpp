@@ -1,0 +1,280 @@
+// Statics, time steps and the coupled points' loads and stiffness.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "system.hpp"
+
+namespace lumped {
+
+namespace {
+
+double largest(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
+
+bool finite(const std::vector<Vec3>& x) {
+    return std::all_of(x.begin(), x.end(), [](const Vec3& p) { return p.allFinite(); });
+}
+
+}  // namespace
+
+void System::set_coupled(const double* positions, const double* velocities) {
+    for (int c = 0; c < coupled_count(); ++c) {
+        const Vec3 p(positions[3 * c], positions[3 * c + 1], positions[3 * c + 2]);
+        const Vec3 v(velocities[3 * c], velocities[3 * c + 1], velocities[3 * c + 2]);
+        if (!p.allFinite() || !v.allFinite()) throw std::invalid_argument("non-finite coupled point kinematics");
+        coupled_x1_[c] = p, coupled_v1_[c] = v;
+        if (!started_) {
+            coupled_x0_[c] = p, coupled_v0_[c] = v;
+            x_[coupled_[c]] = xt_[coupled_[c]] = p;
+            v_[coupled_[c]] = vt_[coupled_[c]] = v;
+        }
+    }
+    if (!started_) evaluate(x_, v_, trial_loads_);  // loads of the state as it stands, before any step
+}
+
+// Coupled points at a fraction of the step: positions by the cubic Hermite of the end states,
+// velocities its derivative.
+void System::place_coupled(double f, double h, std::vector<Vec3>& x, std::vector<Vec3>& v) const {
+    const double h00 = 2 * f * f * f - 3 * f * f + 1, h10 = f * f * f - 2 * f * f + f;
+    const double h01 = -2 * f * f * f + 3 * f * f, h11 = f * f * f - f * f;
+    const double d00 = 6 * f * f - 6 * f, d10 = 3 * f * f - 4 * f + 1, d01 = -d00, d11 = 3 * f * f - 2 * f;
+    for (int c = 0; c < coupled_count(); ++c) {
+        const Vec3 &x0 = coupled_x0_[c], &x1 = coupled_x1_[c], &v0 = coupled_v0_[c], &v1 = coupled_v1_[c];
+        x[coupled_[c]] = h00 * x0 + h10 * h * v0 + h01 * x1 + h11 * h * v1;
+        v[coupled_[c]] = h > 0 ? Vec3((d00 * x0 + d01 * x1) / h + d10 * v0 + d11 * v1) : v1;
+    }
+}
+
+double System::statics(double tolerance, int max_iterations) {
+    // Pseudo-transient continuation (Kelley & Keyes 1998): Newton on F(x) = 0 with M / tau^2 added to
+    // the tangent stiffness, tau growing as the residual falls, so that slack and grounded lines
+    // (a singular K) still converge from the initial shape.
+    std::fill(v_.begin(), v_.end(), Vec3::Zero());
+    started_ = false;
+    double tau = 0.05, previous = -1;
+    Eigen::VectorXd residual(3 * unknown_count());
+    iterations_ = 0;
+    for (;;) {
+        evaluate(x_, v_, loads_);
+        for (int u = 0; u < unknown_count(); ++u) residual.segment<3>(3 * u) = loads_.force[unknown_nodes_[u]];
+        const double r = largest(residual);
+        if (r <= tolerance) break;
+        if (iterations_ >= max_iterations) {
+            error = "statics: residual " + std::to_string(r) + " N after " + std::to_string(iterations_) +
+                    " iterations (tolerance " + std::to_string(tolerance) + " N)";
+            throw std::runtime_error(error);
+        }
+        if (previous > 0) tau = std::min(1e6, tau * std::sqrt(std::max(previous / r, 0.25)));
+        previous = r;
+        factorize(loads_, 1.0 / (tau * tau), 0.0, 1.0);
+        delta_ = solver_.solve(residual);
+        // keep each node's move within a segment length's fraction: a guard for the first, far steps
+        double reach = 0;
+        for (const Line& line : lines_) reach = std::max(reach, line.l0);
+        const double scale = std::min(1.0, 0.25 * reach / std::max(largest(delta_), 1e-300));
+        for (int u = 0; u < unknown_count(); ++u) x_[unknown_nodes_[u]] += scale * delta_.segment<3>(3 * u);
+        ++iterations_;
+        if (!finite(x_)) throw std::runtime_error("statics diverged (non-finite node positions)");
+    }
+    std::fill(a_.begin(), a_.end(), Vec3::Zero());
+    evaluate(x_, v_, loads_);
+    for (int n = 0; n < node_count(); ++n) {
+        force_n_[n] = loads_.force[n];
+        inertia_n_[n].setZero();
+    }
+    xt_ = x_, vt_ = v_, at_ = a_;
+    trial_loads_ = loads_;
+    trial_ = false;
+    return largest(residual);
+}
+
+void System::step(double h, bool commit) {
+    if (!(h > 0)) throw std::invalid_argument("the step must be > 0");
+    if (!started_) {  // the committed state's loads and accelerations, once
+        evaluate(x_, v_, loads_);
+        for (int n = 0; n < node_count(); ++n) {
+            force_n_[n] = loads_.force[n];
+            inertia_n_[n] = force_n_[n];  // M a = F at the start (accelerations from rest or statics)
+            if (unknown_[n] >= 0) a_[n] = loads_.mass[n].ldlt().solve(force_n_[n]);
+        }
+        started_ = true;
+    }
+    if (scheme_ == LM_IMPLICIT)
+        implicit_step(h);
+    else
+        explicit_step(h);
+    if (!finite(xt_) || !finite(vt_)) throw std::runtime_error("the mooring diverged (non-finite node states)");
+    trial_ = true;
+    if (commit) this->commit();
+}
+
+void System::commit() {
+    if (!trial_) throw std::invalid_argument("commit: no step to keep");
+    x_ = xt_, v_ = vt_, a_ = at_;
+    loads_ = trial_loads_;
+    for (int n = 0; n < node_count(); ++n) {
+        force_n_[n] = loads_.force[n];
+        inertia_n_[n] = loads_.mass[n] * a_[n];
+    }
+    coupled_x0_ = coupled_x1_, coupled_v0_ = coupled_v1_;
+    trial_ = false;
+}
+
+void System::implicit_step(double h) {
+    // Newton on the end accelerations, the Jacobian refreshed every iteration and the correction
+    // halved while it does not reduce the residual (seabed touch-downs would make it cycle).
+    const double am = am_, af = af_, g = gamma_, b = beta_;
+    std::vector<Vec3>& x = xt_;
+    std::vector<Vec3>& v = vt_;
+    std::vector<Vec3>& a = at_;
+    x = x_, v = v_;
+    place_coupled(1.0, h, x, v);
+    for (int u = 0; u < unknown_count(); ++u) a[unknown_nodes_[u]] = a_[unknown_nodes_[u]];
+    const auto residual = [&]() {
+        for (int u = 0; u < unknown_count(); ++u) {
+            const int n = unknown_nodes_[u];
+            x[n] = x_[n] + h * v_[n] + h * h * ((0.5 - b) * a_[n] + b * a[n]);
+            v[n] = v_[n] + h * ((1 - g) * a_[n] + g * a[n]);
+        }
+        evaluate(x, v, trial_loads_);
+        for (int u = 0; u < unknown_count(); ++u) {
+            const int n = unknown_nodes_[u];
+            rhs_.segment<3>(3 * u) = (1 - am) * trial_loads_.mass[n] * a[n] + am * inertia_n_[n] -
+                                     (1 - af) * trial_loads_.force[n] - af * force_n_[n];
+        }
+        return rhs_.norm();
+    };
+    double norm = residual();
+    iterations_ = 0;
+    for (;;) {
+        factorize(trial_loads_, 1 - am, (1 - af) * g * h, (1 - af) * b * h * h);
+        delta_ = solver_.solve(rhs_);
+        const double correction = b * h * h * largest(delta_);
+        if (correction <= tolerance_) break;  // the evaluated state is the step's end
+        if (++iterations_ > 50)
+            throw std::runtime_error("mooring: no convergence in 50 Newton iterations (last position correction " +
+                                     std::to_string(correction) + " m); try a smaller step");
+        double fraction = 1.0;
+        for (int halving = 0;; ++halving) {
+            for (int u = 0; u < unknown_count(); ++u) a[unknown_nodes_[u]] -= fraction * delta_.segment<3>(3 * u);
+            const double trial = residual();
+            if (trial < norm || halving == 10) {
+                norm = trial;
+                break;
+            }
+            for (int u = 0; u < unknown_count(); ++u) a[unknown_nodes_[u]] += fraction * delta_.segment<3>(3 * u);
+            fraction *= 0.5;
+        }
+    }
+    for (int c = 0; c < coupled_count(); ++c) a[coupled_[c]] = (coupled_v1_[c] - coupled_v0_[c]) / h;
+}
+
+void System::accelerations(const std::vector<Vec3>& x, const std::vector<Vec3>& v, std::vector<Vec3>& a,
+                           Loads& work) {
+    evaluate(x, v, work);
+    for (int u = 0; u < unknown_count(); ++u) {
+        const int n = unknown_nodes_[u];
+        a[n] = work.mass[n].ldlt().solve(work.force[n]);
+    }
+}
+
+void System::explicit_step(double h) {
+    // Midpoint (second-order Runge-Kutta) sub-steps, the coupled points moving on their Hermite path.
+    const int count = std::max(1, static_cast<int>(std::ceil(h / max_substep_ - 1e-9)));
+    const double dt = h / count;
+    std::vector<Vec3>&x = xt_, &v = vt_, &a = at_, &xm = scratch_x_, &vm = scratch_v_, &am = scratch_a_;
+    x = x_, v = v_, xm = x_, vm = v_, am = a_;
+    for (int s = 0; s < count; ++s) {
+        place_coupled(double(s) / count, h, x, v);
+        accelerations(x, v, a, trial_loads_);
+        xm = x, vm = v;
+        for (int n : unknown_nodes_) {
+            xm[n] = x[n] + 0.5 * dt * v[n];
+            vm[n] = v[n] + 0.5 * dt * a[n];
+        }
+        place_coupled((s + 0.5) / count, h, xm, vm);
+        accelerations(xm, vm, am, trial_loads_);
+        for (int n : unknown_nodes_) {
+            x[n] += dt * vm[n];
+            v[n] += dt * am[n];
+        }
+    }
+    place_coupled(1.0, h, x, v);
+    accelerations(x, v, a, trial_loads_);
+    for (int c = 0; c < coupled_count(); ++c) a[coupled_[c]] = (coupled_v1_[c] - coupled_v0_[c]) / h;
+    iterations_ = count;
+}
+
+void System::coupled_forces(double* out) const {
+    // the lines' pull on each coupled point, less the inertia of the line mass lumped there
+    for (int c = 0; c < coupled_count(); ++c) {
+        const int n = coupled_[c];
+        const Vec3 f = trial_loads_.force[n] - trial_loads_.mass[n] * at_[n];
+        for (int i = 0; i < 3; ++i) out[3 * c + i] = f[i];
+    }
+}
+
+void System::coupled_stiffness(bool dynamic, double h, double* out) {
+    // K_cc - K_cf S^-1 K_fc with S the free nodes' static tangent (a little mass keeps a slack line
+    // regular), or the implicit step's iteration matrix scaled to displacements.
+    const int nc = coupled_count(), nu = unknown_count();
+    const Loads& loads = trial_loads_;
+    std::vector<int> slot(node_count(), -1);
+    for (int c = 0; c < nc; ++c) slot[coupled_[c]] = c;
+    Eigen::MatrixXd kcc = Eigen::MatrixXd::Zero(3 * nc, 3 * nc), kfc = Eigen::MatrixXd::Zero(3 * nu, 3 * nc);
+    for (int c = 0; c < nc; ++c) kcc.block<3, 3>(3 * c, 3 * c) += loads.stiffness[coupled_[c]];
+    for (std::size_t s = 0; s < segments_.size(); ++s) {
+        const auto [na, nb] = segments_[s];
+        const Mat3& k = loads.segment_stiffness[s];
+        for (const auto& [p, q] : {std::pair{na, nb}, std::pair{nb, na}}) {
+            if (slot[p] < 0) continue;
+            kcc.block<3, 3>(3 * slot[p], 3 * slot[p]) += k;
+            if (slot[q] >= 0) kcc.block<3, 3>(3 * slot[p], 3 * slot[q]) -= k;
+            if (unknown_[q] >= 0) kfc.block<3, 3>(3 * unknown_[q], 3 * slot[p]) -= k;
+        }
+    }
+    double weight = 1.0;
+    if (nu > 0) {
+        if (dynamic) {
+            if (!(h > 0)) throw std::invalid_argument("the dynamic stiffness needs a step > 0");
+            const double b = beta_, g = gamma_;
+            factorize(loads, (1 - am_) / (b * h * h), (1 - af_) * g / (b * h), 1 - af_);
+            weight = 1 - af_;
+        } else {
+            factorize(loads, 1e-12, 0.0, 1.0);
+        }
+        const Eigen::MatrixXd response = solver_.solve(kfc);
+        kcc -= weight * kfc.transpose() * response;
+    }
+    for (int i = 0; i < 3 * nc; ++i)
+        for (int j = 0; j < 3 * nc; ++j) out[3 * nc * i + j] = kcc(i, j);
+}
+
+void System::line_nodes(int line, double* out) const {
+    const Line& l = lines_.at(line);
+    for (int k = 0; k <= l.spec.segments; ++k)
+        for (int i = 0; i < 3; ++i) out[3 * k + i] = xt_[l.node(k)][i];
+}
+
+void System::line_tensions(int line, double* out) const {
+    const Line& l = lines_.at(line);
+    for (int k = 0; k < l.spec.segments; ++k) out[k] = trial_loads_.tension[l.first_segment + k];
+}
+
+void System::line_end_forces(int line, double* end_a, double* end_b) const {
+    const Line& l = lines_.at(line);
+    for (int e = 0; e < 2; ++e) {
+        const int point = e == 0 ? l.spec.point_a : l.spec.point_b;
+        const Vec3 f = trial_loads_.end_force[2 * line + e] - trial_loads_.end_mass[2 * line + e] * at_[point];
+        for (int i = 0; i < 3; ++i) (e == 0 ? end_a : end_b)[i] = f[i];
+    }
+}
+
+void System::point_state(int point, double* position, double* velocity) const {
+    for (int i = 0; i < 3; ++i) {
+        position[i] = xt_.at(point)[i];
+        velocity[i] = vt_.at(point)[i];
+    }
+}
+
+}  // namespace lumped

@@ -1,0 +1,305 @@
+// Building the system and evaluating its loads (the lumped-mass model of MoorDyn, Hall & Goupee 2015).
+#include "system.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace lumped {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string where(const char* what, int i) { return std::string(what) + " " + std::to_string(i + 1); }
+
+// Morison drag on a node with tangent q, and its derivative with respect to the node's velocity
+// (symmetric: an iteration matrix does not need more).
+void add_drag(const Vec3& relative, const Vec3& q, double transverse, double axial, Vec3& force, Mat3& damping) {
+    const double along = relative.dot(q);
+    const Vec3 vp = along * q;
+    const Vec3 vq = relative - vp;
+    const double sq = vq.norm(), sp = std::abs(along);
+    force += transverse * sq * vq + axial * sp * vp;
+    const Mat3 qq = q * q.transpose();
+    damping += transverse * 2.0 * sq * (Mat3::Identity() - qq) + axial * 2.0 * sp * qq;
+}
+
+}  // namespace
+
+void Loads::resize(std::size_t nodes, std::size_t segments) {
+    force.assign(nodes, Vec3::Zero());
+    mass.assign(nodes, Mat3::Zero());
+    stiffness.assign(nodes, Mat3::Zero());
+    damping.assign(nodes, Mat3::Zero());
+    segment_stiffness.assign(segments, Mat3::Zero());
+    segment_damping.assign(segments, Mat3::Zero());
+    tension.assign(segments, 0.0);
+}
+
+void Loads::resize_ends(std::size_t lines) {
+    end_force.assign(2 * lines, Vec3::Zero());
+    end_mass.assign(2 * lines, Mat3::Zero());
+}
+
+System::System(const lm_environment& env, const lm_point* points, int point_count, const lm_line* lines,
+               int line_count)
+    : env_(env), points_(points, points + point_count) {
+    if (point_count < 2 || line_count < 1) throw std::invalid_argument("a mooring needs two points and a line");
+    if (!(env.gravity >= 0) || !(env.water_density > 0) || !(env.depth > 0) || !(env.seabed_stiffness >= 0) ||
+        !(env.seabed_damping >= 0))
+        throw std::invalid_argument("environment: gravity >= 0, density > 0, depth > 0, seabed terms >= 0 expected");
+    for (int i = 0; i < point_count; ++i) {
+        const lm_point& p = points[i];
+        if (p.kind < LM_POINT_FIXED || p.kind > LM_POINT_FREE)
+            throw std::invalid_argument(where("point", i) + ": kind must be fixed, coupled or free");
+        for (double c : p.position)
+            if (!std::isfinite(c)) throw std::invalid_argument(where("point", i) + ": non-finite position");
+        if (!(p.mass >= 0) || !(p.volume >= 0) || !(p.drag_area >= 0) || !(p.added_mass >= 0))
+            throw std::invalid_argument(where("point", i) + ": mass, volume, CdA and Ca must be >= 0");
+        x_.emplace_back(p.position[0], p.position[1], p.position[2]);
+        if (p.kind == LM_POINT_COUPLED) coupled_.push_back(i);
+    }
+    for (int i = 0; i < line_count; ++i) {
+        const lm_line& s = lines[i];
+        const auto bad = [&](const std::string& m) { return std::invalid_argument(where("line", i) + ": " + m); };
+        if (s.point_a < 0 || s.point_a >= point_count || s.point_b < 0 || s.point_b >= point_count)
+            throw bad("its end points must be among the " + std::to_string(point_count) + " points");
+        if (s.point_a == s.point_b) throw bad("both ends on the same point");
+        if (s.segments < 1 || s.segments > 100000) throw bad("segments must be 1..100000");
+        if (!(s.length > 0) || !(s.diameter > 0) || !(s.mass_per_length > 0) || !(s.ea > 0))
+            throw bad("length, diameter, mass per length and EA must be > 0");
+        if (!std::isfinite(s.damping) || !(s.cd >= 0) || !(s.ca >= 0) || !(s.cd_axial >= 0) || !(s.ca_axial >= 0))
+            throw bad("damping must be finite and the hydrodynamic coefficients >= 0");
+        Line line{s,           static_cast<int>(x_.size()), static_cast<int>(segments_.size()),
+                  0.25 * kPi * s.diameter * s.diameter, s.length / s.segments, s.damping, 0.0};
+        // A negative BA is a damping ratio zeta: BA = zeta l0 sqrt(EA w), MoorDyn's convention (its
+        // "critical" damping of a segment, without the factor 2).
+        if (s.damping < 0) line.damping = -s.damping * line.l0 * std::sqrt(s.ea * s.mass_per_length);
+        const double wet = (s.mass_per_length - env.water_density * line.area) * env.gravity;
+        line.contact_softening =
+            env.seabed_stiffness > 0 ? 0.5 * std::abs(wet) / (env.seabed_stiffness * s.diameter) : 0.0;
+        const Vec3 a = x_[s.point_a], b = x_[s.point_b];
+        for (int k = 1; k < s.segments; ++k) x_.push_back(a + (b - a) * (double(k) / s.segments));
+        for (int k = 0; k < s.segments; ++k) {
+            segments_.emplace_back(line.node(k), line.node(k + 1));
+            segment_line_.push_back(i);
+        }
+        lines_.push_back(line);
+    }
+    unknown_.assign(x_.size(), -1);
+    for (int n = 0; n < node_count(); ++n) {
+        const bool is_point = n < point_count;
+        if (!is_point || points_[n].kind == LM_POINT_FREE) {
+            unknown_[n] = unknown_count();
+            unknown_nodes_.push_back(n);
+        }
+    }
+    v_.assign(x_.size(), Vec3::Zero());
+    a_ = v_;
+    xt_ = x_, vt_ = v_, at_ = a_;
+    for (int c : coupled_) {
+        coupled_x0_.push_back(x_[c]);
+        coupled_v0_.push_back(Vec3::Zero());
+    }
+    coupled_x1_ = coupled_x0_, coupled_v1_ = coupled_v0_;
+    inertia_n_.assign(x_.size(), Vec3::Zero());
+    force_n_ = inertia_n_;
+    loads_.resize(x_.size(), segments_.size());
+    loads_.resize_ends(lines_.size());
+    trial_loads_ = loads_;
+    rhs_.setZero(3 * unknown_count());
+    delta_ = rhs_;
+    initial_shape();
+    build_pattern();
+    set_scheme(LM_IMPLICIT, 0.8, 1e-6);
+}
+
+void System::set_scheme(int scheme, double parameter, double tolerance) {
+    if (scheme != LM_IMPLICIT && scheme != LM_EXPLICIT) throw std::invalid_argument("scheme must be 0 or 1");
+    if (!(tolerance > 0)) throw std::invalid_argument("the tolerance must be > 0");
+    if (scheme == LM_IMPLICIT && !(parameter >= 0 && parameter <= 1))
+        throw std::invalid_argument("the spectral radius must be in [0, 1]");
+    if (scheme == LM_EXPLICIT && !(parameter > 0)) throw std::invalid_argument("the sub-step must be > 0");
+    scheme_ = scheme, tolerance_ = tolerance;
+    if (scheme == LM_IMPLICIT) {
+        rho_inf_ = parameter;
+        am_ = (2 * rho_inf_ - 1) / (rho_inf_ + 1);
+        af_ = rho_inf_ / (rho_inf_ + 1);
+        gamma_ = 0.5 - am_ + af_;
+        beta_ = 0.25 * (1 - am_ + af_) * (1 - am_ + af_);
+    } else {
+        max_substep_ = parameter;
+    }
+}
+
+// Inner nodes on a sagging curve of the line's length between its ends, kept above the seabed:
+// a start that statics can take from anywhere.
+void System::initial_shape() {
+    for (const Line& line : lines_) {
+        const int n = line.spec.segments;
+        const Vec3 a = x_[line.spec.point_a], b = x_[line.spec.point_b];
+        const double chord = (b - a).norm();
+        // a parabola of sag s below the chord has length ~ chord + 8 s^2 / (3 chord)
+        const double slack = std::max(0.0, line.spec.length - chord);
+        const double sag = std::sqrt(3.0 * chord * slack / 8.0);
+        for (int k = 1; k < n; ++k) {
+            const double f = double(k) / n;
+            Vec3 p = a + (b - a) * f;
+            p.z() -= 4.0 * sag * f * (1 - f);
+            p.z() = std::max(p.z(), -env_.depth);
+            x_[line.node(k)] = p;
+        }
+    }
+    xt_ = x_;
+}
+
+void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Loads& out) const {
+    const double rho = env_.water_density, g = env_.gravity;
+    const Vec3 current(env_.current[0], env_.current[1], env_.current[2]);
+    for (std::size_t n = 0; n < x.size(); ++n) {
+        out.force[n].setZero();
+        out.mass[n].setZero();
+        out.stiffness[n].setZero();
+        out.damping[n].setZero();
+    }
+    for (const Line& line : lines_) {
+        const lm_line& s = line.spec;
+        const int nseg = s.segments;
+        // segments: tension, internal damping, and their tangents
+        for (int k = 0; k < nseg; ++k) {
+            const int j = line.first_segment + k;
+            const int na = segments_[j].first, nb = segments_[j].second;
+            const Vec3 d = x[nb] - x[na];
+            const double l = d.norm();
+            const Vec3 t = l > 0 ? Vec3(d / l) : Vec3(0, 0, 1);
+            const double strain_rate = t.dot(v[nb] - v[na]) / line.l0;
+            const double elastic = l > line.l0 ? s.ea * (l - line.l0) / line.l0 : 0.0;
+            const double tension = elastic + line.damping * strain_rate;
+            out.tension[j] = tension;
+            out.force[na] += tension * t;
+            out.force[nb] -= tension * t;
+            const Mat3 tt = t * t.transpose();
+            out.segment_stiffness[j] =
+                l > line.l0 ? Mat3(s.ea / line.l0 * tt + elastic / l * (Mat3::Identity() - tt)) : Mat3::Zero();
+            out.segment_damping[j] = line.damping / line.l0 * tt;
+        }
+        // nodes: mass, added mass, weight and buoyancy, drag, seabed
+        const double wet_weight = (s.mass_per_length - rho * line.area) * g;
+        const double transverse = 0.5 * rho * s.cd * s.diameter, axial = 0.5 * rho * s.cd_axial * kPi * s.diameter;
+        for (int k = 0; k <= nseg; ++k) {
+            const int n = line.node(k);
+            const double share = (k == 0 || k == nseg) ? 0.5 * line.l0 : line.l0;
+            Vec3 q;
+            if (k == 0)
+                q = x[line.node(1)] - x[n];
+            else if (k == nseg)
+                q = x[n] - x[line.node(k - 1)];
+            else
+                q = x[line.node(k + 1)] - x[line.node(k - 1)];
+            const double ql = q.norm();
+            q = ql > 0 ? Vec3(q / ql) : Vec3(0, 0, 1);
+            const Mat3 qq = q * q.transpose();
+            const Mat3 mass = s.mass_per_length * share * Mat3::Identity() +
+                              rho * line.area * share * (s.ca * (Mat3::Identity() - qq) + s.ca_axial * qq);
+            Vec3 force(0, 0, -wet_weight * share);
+            add_drag(current - v[n], q, transverse * share, axial * share, force, out.damping[n]);
+            // seabed: a spring-damper per contact area, its onset smoothed over `soft` (a fraction of
+            // the line's resting penetration) so that touch-downs do not stall Newton's iterations
+            const double below = -env_.depth - x[n].z();
+            const double soft = line.contact_softening;
+            if (soft > 0 || below > 0) {
+                const double area = s.diameter * share;
+                const double root = std::sqrt(below * below + soft * soft);
+                const double depth = 0.5 * (below + root), slope = 0.5 * (1 + below / root);
+                const double curvature = 0.5 * soft * soft / (root * root * root);  // d slope / d below
+                force.z() += (env_.seabed_stiffness * depth - env_.seabed_damping * slope * v[n].z()) * area;
+                out.stiffness[n](2, 2) +=
+                    (env_.seabed_stiffness * slope - env_.seabed_damping * curvature * v[n].z()) * area;
+                out.damping[n](2, 2) += env_.seabed_damping * slope * area;
+            }
+            out.mass[n] += mass;
+            out.force[n] += force;
+            if (k == 0 || k == nseg) {  // what this line alone does to its end point
+                const int j = line.first_segment + (k == 0 ? 0 : nseg - 1);
+                const Vec3 d = x[segments_[j].second] - x[segments_[j].first];
+                const Vec3 t = d.norm() > 0 ? Vec3(d.normalized()) : Vec3(0, 0, 1);
+                const int end = 2 * (&line - lines_.data()) + (k == 0 ? 0 : 1);
+                out.end_force[end] = force + (k == 0 ? 1.0 : -1.0) * out.tension[j] * t;
+                out.end_mass[end] = mass;
+            }
+        }
+    }
+    for (int p = 0; p < point_count(); ++p) {
+        const lm_point& pt = points_[p];
+        out.mass[p] += (pt.mass + rho * pt.added_mass * pt.volume) * Mat3::Identity();
+        out.force[p].z() += (rho * pt.volume - pt.mass) * g;
+        const Vec3 relative = current - v[p];
+        const double drag = 0.5 * rho * pt.drag_area;
+        out.force[p] += drag * relative.norm() * relative;
+        out.damping[p] += drag * 2.0 * relative.norm() * Mat3::Identity();
+    }
+}
+
+void System::build_pattern() {
+    const int n = 3 * unknown_count();
+    std::vector<Eigen::Triplet<double>> entries;
+    for (int u = 0; u < unknown_count(); ++u)
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) entries.emplace_back(3 * u + i, 3 * u + j, 0.0);
+    for (const auto& [na, nb] : segments_) {
+        const int ua = unknown_[na], ub = unknown_[nb];
+        if (ua < 0 || ub < 0) continue;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) {
+                entries.emplace_back(3 * ua + i, 3 * ub + j, 0.0);
+                entries.emplace_back(3 * ub + i, 3 * ua + j, 0.0);
+            }
+    }
+    jacobian_.resize(n, n);
+    jacobian_.setFromTriplets(entries.begin(), entries.end());  // duplicates (two lines on a pair) sum
+    jacobian_.makeCompressed();
+    diagonal_entries_.resize(unknown_count());
+    for (int u = 0; u < unknown_count(); ++u)
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) diagonal_entries_[u][3 * i + j] = &jacobian_.coeffRef(3 * u + i, 3 * u + j);
+    upper_entries_.assign(segments_.size(), {});
+    lower_entries_.assign(segments_.size(), {});
+    for (std::size_t s = 0; s < segments_.size(); ++s) {
+        const int ua = unknown_[segments_[s].first], ub = unknown_[segments_[s].second];
+        if (ua < 0 || ub < 0) continue;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) {
+                upper_entries_[s][3 * i + j] = &jacobian_.coeffRef(3 * ua + i, 3 * ub + j);
+                lower_entries_[s][3 * i + j] = &jacobian_.coeffRef(3 * ub + i, 3 * ua + j);
+            }
+    }
+    if (n > 0) solver_.analyzePattern(jacobian_);
+}
+
+void System::factorize(const Loads& loads, double mass_weight, double damping_weight, double stiffness_weight) {
+    std::fill(jacobian_.valuePtr(), jacobian_.valuePtr() + jacobian_.nonZeros(), 0.0);
+    for (int u = 0; u < unknown_count(); ++u) {
+        const int n = unknown_nodes_[u];
+        const Mat3 block =
+            mass_weight * loads.mass[n] + damping_weight * loads.damping[n] + stiffness_weight * loads.stiffness[n];
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) *diagonal_entries_[u][3 * i + j] += block(i, j);
+    }
+    for (std::size_t s = 0; s < segments_.size(); ++s) {
+        const Mat3 block = damping_weight * loads.segment_damping[s] + stiffness_weight * loads.segment_stiffness[s];
+        const int ua = unknown_[segments_[s].first], ub = unknown_[segments_[s].second];
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) {
+                if (ua >= 0) *diagonal_entries_[ua][3 * i + j] += block(i, j);
+                if (ub >= 0) *diagonal_entries_[ub][3 * i + j] += block(i, j);
+                if (ua >= 0 && ub >= 0) {
+                    *upper_entries_[s][3 * i + j] -= block(i, j);
+                    *lower_entries_[s][3 * i + j] -= block(i, j);
+                }
+            }
+    }
+    solver_.factorize(jacobian_);
+    if (solver_.info() != Eigen::Success) throw std::runtime_error("the iteration matrix is singular");
+}
+
+}  // namespace lumped

@@ -1,0 +1,115 @@
+// The mooring system: nodes, segments and the loads on them (see lumped.h for the model).
+#pragma once
+
+#include <array>
+#include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <string>
+#include <vector>
+
+#include "lumped.h"
+
+namespace lumped {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+struct Line {
+    lm_line spec;
+    int first_inner;    // node index of the first inner node
+    int first_segment;  // segment index of segment 0
+    double area;        // pi d^2 / 4
+    double l0;          // unstretched segment length
+    double damping;     // BA in N s, a ratio already converted
+    double contact_softening;  // m, half the resting penetration into the seabed
+
+    int node(int k) const {
+        return k == 0 ? spec.point_a : (k == spec.segments ? spec.point_b : first_inner + k - 1);
+    }
+};
+
+// Loads and their derivatives at one state.
+struct Loads {
+    std::vector<Vec3> force;      // per node
+    std::vector<Mat3> mass;       // per node, with added mass
+    std::vector<Mat3> stiffness;  // per node: seabed (segments apart)
+    std::vector<Mat3> damping;    // per node: drag, seabed
+    std::vector<Mat3> segment_stiffness, segment_damping;
+    std::vector<double> tension;  // per segment, elastic + internal damping
+    std::vector<Vec3> end_force;  // per line end (2 l: end A, 2 l + 1: end B): the line's load on its point
+    std::vector<Mat3> end_mass;   // the line's mass lumped at that end
+    void resize(std::size_t nodes, std::size_t segments);
+    void resize_ends(std::size_t lines);
+};
+
+class System {
+public:
+    System(const lm_environment& env, const lm_point* points, int point_count, const lm_line* lines,
+           int line_count);
+
+    int node_count() const { return static_cast<int>(x_.size()); }
+    int unknown_count() const { return static_cast<int>(unknown_nodes_.size()); }
+    int coupled_count() const { return static_cast<int>(coupled_.size()); }
+    int line_count() const { return static_cast<int>(lines_.size()); }
+    int point_count() const { return static_cast<int>(points_.size()); }
+
+    void set_scheme(int scheme, double parameter, double tolerance);
+    void set_coupled(const double* positions, const double* velocities);
+    // Returns the largest residual force; throws on failure.
+    double statics(double tolerance, int max_iterations);
+    void step(double h, bool commit);
+    void commit();
+    void coupled_forces(double* out) const;
+    void coupled_stiffness(bool dynamic, double h, double* out);
+    void line_nodes(int line, double* out) const;
+    void line_tensions(int line, double* out) const;
+    void line_end_forces(int line, double* end_a, double* end_b) const;
+    void point_state(int point, double* position, double* velocity) const;
+    int iterations() const { return iterations_; }
+
+    std::string error;
+
+private:
+    void evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Loads& out) const;
+    void build_pattern();
+    // J = mass_weight M + damping_weight C + stiffness_weight K over the unknowns, factorized
+    void factorize(const Loads& loads, double mass_weight, double damping_weight, double stiffness_weight);
+    void implicit_step(double h);
+    void explicit_step(double h);
+    void accelerations(const std::vector<Vec3>& x, const std::vector<Vec3>& v, std::vector<Vec3>& a, Loads& work);
+    void place_coupled(double fraction, double h, std::vector<Vec3>& x, std::vector<Vec3>& v) const;
+    void initial_shape();
+
+    lm_environment env_;
+    std::vector<lm_point> points_;
+    std::vector<Line> lines_;
+    std::vector<std::pair<int, int>> segments_;  // node pairs
+    std::vector<int> segment_line_;
+    std::vector<int> unknown_;                   // per node: unknown index, or -1
+    std::vector<int> unknown_nodes_;             // per unknown: node
+    std::vector<int> coupled_;                   // coupled point (node) indices in order
+
+    // committed state and the step's result
+    std::vector<Vec3> x_, v_, a_;
+    std::vector<Vec3> xt_, vt_, at_;
+    std::vector<Vec3> scratch_x_, scratch_v_, scratch_a_;  // the explicit scheme's midpoint
+    std::vector<Vec3> coupled_x0_, coupled_v0_, coupled_x1_, coupled_v1_;
+    std::vector<Vec3> inertia_n_, force_n_;  // M a and F at the committed state (generalized-alpha)
+    Loads loads_, trial_loads_;
+    bool started_ = false;
+    bool trial_ = false;  // a step's result waits in xt_, vt_, at_, trial_loads_
+
+    int scheme_ = LM_IMPLICIT;
+    double rho_inf_ = 0.8, max_substep_ = 1e-3, tolerance_ = 1e-6;
+    double am_ = 0, af_ = 0, gamma_ = 0, beta_ = 0;
+    int iterations_ = 0;
+
+    Eigen::SparseMatrix<double> jacobian_;
+    std::vector<std::array<double*, 9>> diagonal_entries_;  // per unknown
+    std::vector<std::array<double*, 9>> upper_entries_, lower_entries_;  // per segment joining two unknowns
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
+    Eigen::VectorXd rhs_, delta_;
+};
+
+}  // namespace lumped

@@ -1,0 +1,169 @@
+"""cffi (ABI mode) binding of liblumped; the declarations are read from its installed header."""
+
+from __future__ import annotations
+
+import os
+import re
+from dataclasses import dataclass
+from functools import cache
+from importlib.resources import files
+from pathlib import Path
+
+import cffi
+import numpy as np
+
+from orcawind.errors import OrcawindError
+
+FIXED, COUPLED, FREE = 0, 1, 2
+IMPLICIT, EXPLICIT = 0, 1
+
+
+class MooringError(OrcawindError):
+    """liblumped refused an input or could not solve."""
+
+
+def _lib_dir() -> Path:
+    return Path(str(files("orcawind_mooring_lumped") / "_lib"))
+
+
+@cache
+def _load() -> tuple[cffi.FFI, object]:
+    header = _lib_dir() / "include" / "lumped.h"
+    block = re.search(r"/\* cffi-begin \*/(.*)/\* cffi-end \*/", header.read_text(), re.S)
+    if block is None:
+        raise RuntimeError(f"{header}: no cffi-begin/cffi-end block")
+    ffi = cffi.FFI()
+    ffi.cdef(block.group(1))
+    library = os.environ.get("ORCAWIND_LIBLUMPED") or str(_lib_dir() / "liblumped.so")
+    return ffi, ffi.dlopen(library)
+
+
+@dataclass
+class Environment:
+    gravity: float
+    water_density: float
+    depth: float
+    seabed_stiffness: float = 3.0e6  # Pa/m, MoorDyn's default kbot
+    seabed_damping: float = 3.0e5  # Pa s/m, MoorDyn's default cbot
+    current: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
+@dataclass
+class PointSpec:
+    kind: int  # FIXED, COUPLED or FREE
+    position: tuple[float, float, float]
+    mass: float = 0.0
+    volume: float = 0.0
+    drag_area: float = 0.0
+    added_mass: float = 0.0
+
+
+@dataclass
+class LineSpec:
+    point_a: int
+    point_b: int
+    segments: int
+    length: float
+    diameter: float
+    mass_per_length: float
+    ea: float
+    damping: float  # BA (N s); negative: a damping ratio
+    cd: float
+    ca: float
+    cd_axial: float
+    ca_axial: float
+
+
+class LumpedSystem:
+    """One liblumped system; arrays in and out are numpy, (n, 3) for points."""
+
+    def __init__(self, environment: Environment, points: list[PointSpec], lines: list[LineSpec]):
+        ffi, lib = self._ffi, self._lib = _load()
+        env = ffi.new("lm_environment*")
+        for name in ("gravity", "water_density", "depth", "seabed_stiffness", "seabed_damping"):
+            setattr(env, name, getattr(environment, name))
+        env.current = list(environment.current)
+        cpoints = ffi.new("lm_point[]", len(points))
+        for c, p in zip(cpoints, points):
+            c.kind, c.position = p.kind, list(p.position)
+            c.mass, c.volume, c.drag_area, c.added_mass = p.mass, p.volume, p.drag_area, p.added_mass
+        clines = ffi.new("lm_line[]", len(lines))
+        for c, line in zip(clines, lines):
+            for name in LineSpec.__dataclass_fields__:
+                setattr(c, name, getattr(line, name))
+        error = ffi.new("char[]", 512)
+        handle = lib.lm_create(env, cpoints, len(points), clines, len(lines), error, 512)
+        if handle == ffi.NULL:
+            raise MooringError(ffi.string(error).decode())
+        self._handle = ffi.gc(handle, lib.lm_destroy)
+        self.lines = lines
+        self.coupled = [i for i, p in enumerate(points) if p.kind == COUPLED]
+        n = len(self.coupled)
+        self._positions, self._velocities = np.zeros((n, 3)), np.zeros((n, 3))
+        self._forces, self._stiffness = np.zeros((n, 3)), np.zeros((3 * n, 3 * n))
+        self._scratch = {}
+
+    def _check(self, status: int, what: str) -> None:
+        if status != 0:
+            raise MooringError(f"mooring {what}: {self._ffi.string(self._lib.lm_last_error(self._handle)).decode()}")
+
+    def _pointer(self, array: np.ndarray):
+        return self._ffi.cast("double*", self._ffi.from_buffer(array))
+
+    def set_scheme(self, scheme: int, parameter: float, tolerance: float) -> None:
+        self._check(self._lib.lm_set_scheme(self._handle, scheme, parameter, tolerance), "scheme")
+
+    def set_coupled(self, positions: np.ndarray, velocities: np.ndarray) -> None:
+        self._positions[:] = positions
+        self._velocities[:] = velocities
+        status = self._lib.lm_set_coupled(self._handle, self._pointer(self._positions), self._pointer(self._velocities))
+        self._check(status, "coupled points")
+
+    def statics(self, tolerance: float, max_iterations: int = 500) -> float:
+        residual = self._ffi.new("double*")
+        self._check(self._lib.lm_statics(self._handle, tolerance, max_iterations, residual), "statics")
+        return residual[0]
+
+    def step(self, h: float, commit: bool) -> None:
+        self._check(self._lib.lm_step(self._handle, h, int(commit)), "step")
+
+    def commit(self) -> None:
+        self._check(self._lib.lm_commit(self._handle), "commit")
+
+    def coupled_forces(self) -> np.ndarray:
+        self._check(self._lib.lm_coupled_forces(self._handle, self._pointer(self._forces)), "forces")
+        return self._forces.copy()
+
+    def coupled_stiffness(self, dynamic: bool = False, h: float = 0.0) -> np.ndarray:
+        status = self._lib.lm_coupled_stiffness(self._handle, int(dynamic), h, self._pointer(self._stiffness))
+        self._check(status, "stiffness")
+        return self._stiffness.copy()
+
+    def _buffer(self, key: str, shape: tuple[int, ...]) -> np.ndarray:
+        if key not in self._scratch:
+            self._scratch[key] = np.zeros(shape)
+        return self._scratch[key]
+
+    def line_nodes(self, line: int) -> np.ndarray:
+        out = self._buffer(f"nodes{line}", (self.lines[line].segments + 1, 3))
+        self._check(self._lib.lm_line_nodes(self._handle, line, self._pointer(out)), "line nodes")
+        return out.copy()
+
+    def line_tensions(self, line: int) -> np.ndarray:
+        out = self._buffer(f"tensions{line}", (self.lines[line].segments,))
+        self._check(self._lib.lm_line_tensions(self._handle, line, self._pointer(out)), "line tensions")
+        return out.copy()
+
+    def line_end_forces(self, line: int) -> tuple[np.ndarray, np.ndarray]:
+        a, b = self._buffer("end_a", (3,)), self._buffer("end_b", (3,))
+        self._check(self._lib.lm_line_end_forces(self._handle, line, self._pointer(a), self._pointer(b)), "end forces")
+        return a.copy(), b.copy()
+
+    def point_state(self, point: int) -> tuple[np.ndarray, np.ndarray]:
+        x, v = np.zeros(3), np.zeros(3)
+        self._check(self._lib.lm_point_state(self._handle, point, self._pointer(x), self._pointer(v)), "point state")
+        return x, v
+
+    @property
+    def iterations(self) -> int:
+        return self._lib.lm_iterations(self._handle)
