@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import os
 import resource
+import tempfile
 import time
 from pathlib import Path
 
@@ -17,7 +18,21 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import orcawind  # noqa: E402
 from orcawind.coupling import Simulation  # noqa: E402
 
-EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "volturnus_decay" / "case.toml"
+# The platform alone: the decay example's body and hydrodynamics, a linear mooring stand-in
+# (MoorPy's linearisation of the deck's lines in surge, sway and yaw) instead of the lines.
+CASE = """
+[environment.waves]
+kind = "jonswap"
+hs = 6.0
+tp = 10.0
+[[bodies]]
+name = "platform"
+dynamics = "free"
+structure = "rosco:IEA-15-240-RWT-UMaineSemi"
+[bodies.hydro]
+backend = "cummins"
+extra_stiffness = [7.2e4, 7.2e4, 0, 0, 0, 2.5e8]
+"""
 
 
 def main() -> None:
@@ -25,15 +40,11 @@ def main() -> None:
     parser.add_argument("--tmax", type=float, default=3600.0)
     parser.add_argument("--integrator", default="generalized-alpha", choices=("generalized-alpha", "rk4"))
     args = parser.parse_args()
-    overrides = [
-        f"simulation.tmax={args.tmax}",
-        f"simulation.integrator={args.integrator}",
-        'environment.waves.kind="jonswap"',
-        "environment.waves.hs=6.0",
-        "environment.waves.tp=10.0",
-        "bodies.platform.initial=[0, 0, 0, 0, 0, 0]",
-    ]
-    case = orcawind.load_case(EXAMPLE, overrides)
+    overrides = [f"simulation.tmax={args.tmax}", f"simulation.integrator={args.integrator}"]
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "platform.toml"
+        path.write_text(CASE)
+        case = orcawind.load_case(path, overrides)
     start = time.perf_counter()
     sim = Simulation(case)
     setup = time.perf_counter() - start

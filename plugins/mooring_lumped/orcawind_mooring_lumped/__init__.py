@@ -223,6 +223,37 @@ class Lumped:
             k6[3:, 3:] -= skew(forces[i]) @ skew(self._arms[pid])
         return {body: (k6, np.zeros((6, 6))) for body, k6 in out.items()}
 
+    def static_stiffness(
+        self, body: str, bodies: Mapping[str, BodyState], translation: float = 4.0, rotation: float = 4.0
+    ) -> np.ndarray:
+        """The body's 6 x 6 mooring stiffness by central differences of the static equilibrium over
+        +-translation (m) and +-rotation (deg), the lines in equilibrium at each offset. The secant
+        over a few metres is what a continuous line gives: a lumped line's local tangent carries
+        the discreteness of its touch-down node (several % at 50 segments per line)."""
+        from orcawind.bodies import euler_to_matrix
+
+        base = bodies[body]
+        k = np.zeros((6, 6))
+        steps = [translation] * 3 + [np.radians(rotation)] * 3
+        for j, step in enumerate(steps):
+            loads = []
+            for sign in (1.0, -1.0):
+                moved = dict(bodies)
+                dq = np.zeros(6)
+                dq[j] = sign * step
+                moved[body] = BodyState(
+                    base.position + dq[:3], euler_to_matrix(*dq[3:]) @ base.orientation, euler=None
+                )
+                x, v = self._kinematics(moved)
+                self.system.set_coupled(x, 0.0 * v)
+                self.system.statics(1e-9 * self.weight, 1000)
+                loads.append(self._body_loads(moved)[body])
+            k[:, j] = -(loads[0] - loads[1]) / (2 * step)
+        x, v = self._kinematics(bodies)
+        self.system.set_coupled(x, 0.0 * v)
+        self.system.statics(1e-9 * self.weight, 1000)
+        return k
+
     def loads(self) -> dict[str, np.ndarray]:
         return self._loads
 

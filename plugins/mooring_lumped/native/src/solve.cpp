@@ -64,9 +64,16 @@ double System::statics(double tolerance, int max_iterations) {
                     " iterations (tolerance " + std::to_string(tolerance) + " N)";
             throw std::runtime_error(error);
         }
-        if (previous > 0) tau = std::min(1e6, tau * std::sqrt(std::max(previous / r, 0.25)));
+        if (previous > 0) tau = std::min(1e4, tau * std::sqrt(std::max(previous / r, 0.25)));
         previous = r;
-        factorize(loads_, 1.0 / (tau * tau), 0.0, 1.0);
+        try {
+            factorize(loads_, 1.0 / (tau * tau), 0.0, 1.0);
+        } catch (const std::runtime_error&) {  // slack parts leave K singular: lean on the mass term
+            tau *= 0.1;
+            previous = -1;
+            ++iterations_;
+            continue;
+        }
         delta_ = solver_.solve(residual);
         // keep each node's move within a segment length's fraction: a guard for the first, far steps
         double reach = 0;

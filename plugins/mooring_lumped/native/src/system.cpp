@@ -132,22 +132,37 @@ void System::set_scheme(int scheme, double parameter, double tolerance) {
     }
 }
 
-// Inner nodes on a sagging curve of the line's length between its ends, kept above the seabed:
-// a start that statics can take from anywhere.
+// Inner nodes where statics can start from anywhere: a line with an end on the seabed lies along it
+// towards the other end, then rises straight to it (the path of its own length); any other line
+// sags in a parabola of its length below the chord, kept above the seabed.
 void System::initial_shape() {
     for (const Line& line : lines_) {
         const int n = line.spec.segments;
-        const Vec3 a = x_[line.spec.point_a], b = x_[line.spec.point_b];
-        const double chord = (b - a).norm();
-        // a parabola of sag s below the chord has length ~ chord + 8 s^2 / (3 chord)
-        const double slack = std::max(0.0, line.spec.length - chord);
-        const double sag = std::sqrt(3.0 * chord * slack / 8.0);
+        Vec3 a = x_[line.spec.point_a], b = x_[line.spec.point_b];
+        const double length = line.spec.length;
+        const bool a_low = a.z() <= -env_.depth + 1e-3, b_low = b.z() <= -env_.depth + 1e-3;
+        const bool reversed = b_low && !a_low;
+        if (reversed) std::swap(a, b);
+        const Vec3 d = b - a;
+        const double span = std::hypot(d.x(), d.y()), height = d.z(), chord = d.norm();
+        const double grounded = (length * length - span * span - height * height) / (2 * (length - span));
+        const bool lay = (a_low || b_low) && length > chord && grounded >= 0 && grounded <= span && span > 0;
+        const double slack = std::max(0.0, length - chord);
+        const double sag = std::sqrt(3.0 * chord * slack / 8.0);  // a parabola's length ~ chord + 8 s^2 / (3 chord)
         for (int k = 1; k < n; ++k) {
             const double f = double(k) / n;
-            Vec3 p = a + (b - a) * f;
-            p.z() -= 4.0 * sag * f * (1 - f);
+            Vec3 p;
+            if (lay) {
+                const double s = f * length;
+                const Vec3 along(d.x() / span, d.y() / span, 0.0);
+                const Vec3 touchdown = a + grounded * along;
+                p = s <= grounded ? Vec3(a + s * along) : Vec3(touchdown + (b - touchdown) * ((s - grounded) / (length - grounded)));
+            } else {
+                p = a + d * f;
+                p.z() -= 4.0 * sag * f * (1 - f);
+            }
             p.z() = std::max(p.z(), -env_.depth);
-            x_[line.node(k)] = p;
+            x_[line.node(reversed ? n - k : k)] = p;
         }
     }
     xt_ = x_;

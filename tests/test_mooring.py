@@ -1,0 +1,319 @@
+"""The lumped-mass mooring (liblumped and the `lumped` backend) against the analytic elastic catenary,
+MoorPy (statics, stiffness), MoorDyn (dynamics) and OpenFAST (platform decays with the full mooring)."""
+
+import csv
+import gzip
+
+import numpy as np
+import pytest
+from casebuild import cli, run_case, write_case
+from conftest import REFERENCE
+from orcawind_mooring_lumped.native import COUPLED, FIXED, Environment, LineSpec, LumpedSystem, PointSpec
+from scipy.optimize import fsolve
+
+import orcawind
+from orcawind.bodies import BodyState
+from orcawind.coupling import Simulation
+from orcawind.errors import DeckError
+from orcawind.io.data import rosco_deck
+from orcawind.io.moordyn import read_moordyn
+
+G_MOORDYN = 9.80665  # MoorDyn's and MoorPy's default gravity, used wherever they are the peer
+DECK = "IEA-15-240-RWT-UMaineSemi"
+FAIRLEADS = np.array([[-58.0, 0.0, -14.0], [29.0, 50.229, -14.0], [29.0, -50.229, -14.0]])
+
+
+def moordyn_file() -> str:
+    return str(rosco_deck(DECK).parent / f"{DECK}_MoorDyn.dat")
+
+
+def standalone_copy(tmp_path) -> str:
+    """The deck's MoorDyn file as MoorDyn and MoorPy read it alone: the depth OpenFAST passes written
+    in, no output list, no per-step output."""
+    text = open(moordyn_file()).read()
+    head, rest = text.split("------------------------ OUTPUTS", 1)
+    head = head.replace("0.001    dtM", "200      WtrDpth   - water depth (m)\n1        disableOutput\n0.001    dtM")
+    tail = rest[rest.index("END") :]
+    path = tmp_path / "standalone.dat"
+    path.write_text(head + "------------------------ OUTPUTS -----------\n" + tail)
+    return str(path)
+
+
+def reference(name: str) -> dict[str, np.ndarray]:
+    with gzip.open(REFERENCE / f"{name}.csv.gz", "rt") as f:
+        rows = csv.reader(f)
+        names = next(rows)
+        next(rows)
+        data = np.array([[float(x) for x in row] for row in rows])
+    return {n: data[:, i] for i, n in enumerate(names)}
+
+
+# --- statics ---------------------------------------------------------------------------------------
+
+
+def elastic_catenary(span: float, height: float, length: float, w: float, ea: float, seabed: bool):
+    """Fairlead and anchor tension of an elastic catenary (no seabed friction), solved here from the
+    textbook equations (e.g. Jonkman 2007, NREL/TP-500-41958, eqs. 2-1, 2-2 and 2-5)."""
+
+    def equations(p):
+        h, v = np.exp(p)
+        if seabed and v < w * length:  # a grounded length L - V / w
+            x = length - v / w + h / w * np.arcsinh(v / h) + h * length / ea
+            z = h / w * (np.sqrt(1 + (v / h) ** 2) - 1) + v**2 / (2 * ea * w)
+        else:
+            va = v - w * length
+            x = h / w * (np.arcsinh(v / h) - np.arcsinh(va / h)) + h * length / ea
+            z = h / w * (np.sqrt(1 + (v / h) ** 2) - np.sqrt(1 + (va / h) ** 2)) + (v * length - w * length**2 / 2) / ea
+        return [x - span, z - height]
+
+    h, v = np.exp(fsolve(equations, np.log([w * length / 4, w * length / 2]), xtol=1e-13))
+    anchor = h if seabed and v < w * length else np.hypot(h, v - w * length)
+    return np.hypot(h, v), anchor
+
+
+@pytest.mark.parametrize(
+    "span, height, length, depth",
+    [(400.0, 100.0, 420.0, 1000.0), (800.0, 186.0, 850.0, 200.0), (600.0, 150.0, 700.0, 150.0)],
+    ids=["suspended", "grounded", "mostly-grounded"],
+)
+def test_single_line_matches_the_elastic_catenary(span, height, length, depth):
+    diameter, mass, ea, rho, g = 0.1, 120.0, 1.0e9, 1025.0, 9.81
+    w = (mass - rho * np.pi / 4 * diameter**2) * g
+    seabed = depth < 500
+    anchor_z = -depth if seabed else -100.0
+    points = [PointSpec(FIXED, (0.0, 0.0, anchor_z)), PointSpec(COUPLED, (span, 0.0, anchor_z + height))]
+    line = LineSpec(0, 1, 100, length, diameter, mass, ea, 0.0, 1.0, 1.0, 0.1, 0.1)
+    system = LumpedSystem(Environment(g, rho, depth), points, [line])
+    assert system.statics(1e-9 * w * length) <= 1e-9 * w * length
+    anchor, fairlead = (np.linalg.norm(f) for f in system.line_end_forces(0))
+    expected_fairlead, expected_anchor = elastic_catenary(span, height, length, w, ea, seabed)
+    assert abs(fairlead / expected_fairlead - 1) < 0.005
+    assert abs(anchor / expected_anchor - 1) < 0.005
+
+
+@pytest.fixture(scope="module")
+def moorpy_semi(tmp_path_factory):
+    """MoorPy's solution of the same MoorDyn file, the fairleads on a body at the origin."""
+    mp = pytest.importorskip("moorpy")  # a declared test dependency; importorskip only for a clearer message
+    system = mp.System(file=standalone_copy(tmp_path_factory.mktemp("moorpy")), depth=200, g=G_MOORDYN)
+    body = system.addBody(-1, np.zeros(6))
+    for p in system.pointList:
+        if p.type == -1:
+            body.attachPoint(p.number, p.r.copy())
+            p.type = 1
+    system.initialize()
+    system.solveEquilibrium()
+    return system
+
+
+def semi_backend(tmp_path):
+    text = f"""
+[environment]
+gravity = {G_MOORDYN}
+[[bodies]]
+name = "platform"
+[mooring]
+backend = "lumped"
+"""
+    sim = Simulation(orcawind.load_case(write_case(tmp_path, text)))
+    backend = sim.body_backends[0][1]
+    bodies = {"platform": BodyState()}
+    backend.initialize(0.0, bodies)
+    return backend, bodies
+
+
+def test_umaine_mooring_statics_against_moorpy_and_openfast(tmp_path, moorpy_semi):
+    """Zero offset: the fairlead tension and its horizontal part against MoorPy within 1 % (paper
+    Table 1: 1348.17 kN horizontal pretension), and against the tension OpenFAST's MoorDyn starts
+    from (steady12 at t = 0, the platform at rest at zero offset, g = 9.81) within 1 %."""
+    backend, _ = semi_backend(tmp_path)
+    outputs = backend.outputs()
+    for i, line in enumerate(moorpy_semi.lineList):
+        fairlead = backend.system.line_end_forces(i)[1]
+        assert abs(outputs[f"FAIRTEN{i + 1}"] / line.TB - 1) < 0.01
+        assert abs(np.hypot(*fairlead[:2]) / line.HF - 1) < 0.01
+        assert abs(np.hypot(*fairlead[:2]) / 1348.17e3 - 1) < 0.01
+    openfast = reference("steady12")
+    text = '[[bodies]]\nname = "platform"\n[mooring]\nbackend = "lumped"\n[simulation]\ntmax = 0.2\n'
+    ours = run_case(tmp_path, text)
+    for i in (1, 2, 3):
+        assert abs(ours[f"FAIRTEN{i}"][0] / openfast[f"FAIRTEN{i}"][0] - 1) < 0.01
+
+
+def test_umaine_mooring_stiffness_against_moorpy(tmp_path, moorpy_semi):
+    """The 6 x 6 stiffness of the mooring on the platform (secants over 4 m and 4 deg, see
+    Lumped.static_stiffness) against MoorPy's analytic one: diagonal and the surge-pitch and sway-roll
+    couplings within 1 %."""
+    backend, bodies = semi_backend(tmp_path)
+    ours = backend.static_stiffness("platform", bodies)
+    theirs = moorpy_semi.getCoupledStiffnessA()
+    for i in range(6):
+        assert abs(ours[i, i] / theirs[i, i] - 1) < 0.01, (i, ours[i, i], theirs[i, i])
+    for i, j in ((0, 4), (4, 0), (1, 3), (3, 1)):
+        assert abs(ours[i, j] / theirs[i, j] - 1) < 0.01, (i, j, ours[i, j], theirs[i, j])
+
+
+# --- dynamics --------------------------------------------------------------------------------------
+
+
+def fairlead_motion(t: float) -> tuple[np.ndarray, np.ndarray]:
+    """Surge 10 m / 100 s plus heave 2 m / 20 s, faded in over 20 s (no jump in velocity)."""
+    ramp = 0.5 * (1 - np.cos(np.pi * min(t, 20.0) / 20.0))
+    d_ramp = 0.5 * np.pi / 20.0 * np.sin(np.pi * t / 20.0) if t < 20.0 else 0.0
+    w1, w2 = 2 * np.pi / 100.0, 2 * np.pi / 20.0
+    x, v = FAIRLEADS.copy(), np.zeros_like(FAIRLEADS)
+    x[:, 0] += ramp * 10 * np.sin(w1 * t)
+    v[:, 0] = ramp * 10 * w1 * np.cos(w1 * t) + d_ramp * 10 * np.sin(w1 * t)
+    x[:, 2] += ramp * 2 * np.sin(w2 * t)
+    v[:, 2] = ramp * 2 * w2 * np.cos(w2 * t) + d_ramp * 2 * np.sin(w2 * t)
+    return x, v
+
+
+def moordyn_tensions(path: str, tmax: float, every: float) -> np.ndarray:
+    """MoorDyn's fairlead end-node forces every `every` s, fed the motion at 0.01 s steps (it holds
+    the coupled velocity over a step, so small steps keep its fairlead path exact)."""
+    moordyn = pytest.importorskip("moordyn")
+    system = moordyn.Create(path)
+    x, v = fairlead_motion(0.0)
+    moordyn.Init(system, x.ravel().tolist(), v.ravel().tolist())
+    out, t, dt = [], 0.0, 0.01
+    for k in range(int(round(tmax / dt))):
+        x, v = fairlead_motion(t)
+        moordyn.Step(system, x.ravel().tolist(), v.ravel().tolist(), t, dt)
+        t = (k + 1) * dt
+        if (k + 1) % int(round(every / dt)) == 0:
+            lines = [moordyn.GetLine(system, i) for i in (1, 2, 3)]
+            out.append([np.linalg.norm(moordyn.GetLineNodeForce(line, 50)) for line in lines])
+    moordyn.Close(system)
+    return np.array(out)
+
+
+def lumped_tensions(tmax: float, h: float, scheme: str = "implicit") -> np.ndarray:
+    from orcawind_mooring_lumped.native import EXPLICIT, IMPLICIT
+
+    md = read_moordyn(moordyn_file())
+    ids = list(md.points)
+    points = [PointSpec(FIXED if p.attachment == "fixed" else COUPLED, p.position) for p in md.points.values()]
+    lines = []
+    for line in md.lines:
+        t = md.line_types[line.type]
+        lines.append(
+            LineSpec(
+                ids.index(line.point_a), ids.index(line.point_b), line.segments, line.length, t.diameter,
+                t.mass_per_length, t.ea, t.damping, t.cd, t.ca, t.cd_axial, t.ca_axial,
+            )
+        )  # fmt: skip
+    system = LumpedSystem(Environment(G_MOORDYN, 1025.0, 200.0), points, lines)
+    system.set_scheme(IMPLICIT, 0.8, 1e-6) if scheme == "implicit" else system.set_scheme(EXPLICIT, 1e-3, 1e-6)
+    x, v = fairlead_motion(0.0)
+    system.set_coupled(x, v)
+    system.statics(1e-3)
+    out = []
+    for n in range(1, int(round(tmax / h)) + 1):
+        system.set_coupled(*fairlead_motion(n * h))
+        system.step(h, commit=True)
+        out.append([np.linalg.norm(system.line_end_forces(i)[1]) for i in range(3)])
+    return np.array(out)
+
+
+def compare_with_moordyn(tmp_path, tmax: float, scheme: str = "implicit") -> None:
+    theirs = moordyn_tensions(standalone_copy(tmp_path), tmax, 0.2)
+    ours = lumped_tensions(tmax, 0.2, scheme)
+    for i in range(3):
+        assert np.corrcoef(ours[:, i], theirs[:, i])[0, 1] > 0.99
+        assert abs(ours[:, i].max() / theirs[:, i].max() - 1) < 0.03
+
+
+def test_fairlead_tensions_follow_moordyn(tmp_path):
+    """Prescribed surge and heave of the three fairleads, 150 s here (600 s in the slow test): the
+    implicit lines at the host's 0.2 s step against MoorDyn at its own 1 ms step."""
+    compare_with_moordyn(tmp_path, 150.0)
+
+
+@pytest.mark.slow
+def test_fairlead_tensions_follow_moordyn_600s(tmp_path):
+    compare_with_moordyn(tmp_path, 600.0)
+
+
+def test_explicit_substeps_follow_moordyn(tmp_path):
+    """The explicit scheme (RK2 at MoorDyn's 1 ms) is the same model: 40 s."""
+    compare_with_moordyn(tmp_path, 40.0, "explicit")
+
+
+def crossing_periods(t: np.ndarray, x: np.ndarray) -> np.ndarray:
+    x = x - np.median(x[len(x) // 2 :])
+    i = np.where((x[:-1] < 0) & (x[1:] >= 0))[0]
+    return np.diff(t[i] - x[i] * (t[i + 1] - t[i]) / (x[i + 1] - x[i]))
+
+
+@pytest.mark.parametrize(
+    "dof, initial, channel",
+    [("surge", "[10, 0, 0, 0, 0, 0]", "PtfmSurge"), ("heave", "[0, 0, 2, 0, 0, 0]", "PtfmHeave"),
+     ("pitch", "[0, 0, 0, 0, 5, 0]", "PtfmPitch")],
+)  # fmt: skip
+def test_platform_decays_with_the_mooring_match_openfast(tmp_path, dof, initial, channel):
+    """The free-floating IEA 15 MW on the VolturnUS-S with the deck's mooring, parked in still water,
+    released from the reference's offsets: decay periods within 3 % of OpenFAST's."""
+    text = f"""
+[simulation]
+tmax = 300.0
+[[bodies]]
+name = "platform"
+dynamics = "free"
+structure = "rosco:{DECK}"
+initial = {initial}
+[bodies.hydro]
+backend = "cummins"
+[mooring]
+backend = "lumped"
+[output]
+channels = ["{channel}", "FAIRTEN1"]
+"""
+    ours = run_case(tmp_path, text)
+    theirs = reference(f"decay_{dof}")
+    period, expected = (crossing_periods(r["Time"], r[channel]).mean() for r in (ours, theirs))
+    assert abs(period / expected - 1) < 0.03, (period, expected)
+
+
+# --- bad input -------------------------------------------------------------------------------------
+
+
+def edited(tmp_path, old: str, new: str) -> str:
+    text = open(moordyn_file()).read()
+    assert old in text
+    path = tmp_path / "edited.dat"
+    path.write_text(text.replace(old, new, 1))
+    return str(path)
+
+
+@pytest.mark.parametrize(
+    "old, new, expected",
+    [
+        ("main  0.333  685.00", "main  0.333  heavy", "mass_per_length must be a number"),
+        ("1     main       2", "1     chain      2", "unknown line type 'chain'"),
+        ("2   Fixed  -837.600", "2   Glued  -837.600", "type must be Fixed"),
+        ("1     main       2         1", "1     main       9         1", "AttachA must name a point"),
+        ("850.00      50", "850.00      0", "NumSegs >= 1"),
+        ("---------------------- LINES", "---------------------- LIMES", "unknown section 'limes'"),
+    ],
+)
+def test_malformed_moordyn_files_name_file_and_line(tmp_path, old, new, expected):
+    path = edited(tmp_path, old, new)
+    with pytest.raises(DeckError) as error:
+        read_moordyn(path)
+    assert expected in str(error.value) and path in str(error.value)
+    assert ":" in str(error.value).split(path)[1][:3]  # file:line
+
+
+def test_a_line_too_short_for_its_anchor_is_refused(tmp_path):
+    path = edited(tmp_path, "850.00      50", "600.00      50")
+    text = f'[[bodies]]\nname = "platform"\n[mooring]\nfile = "{path}"\ndepth = 200.0\n'
+    run = cli("run", str(write_case(tmp_path, text)), "--tmax", "1")
+    assert run.returncode == 2 and "Traceback" not in run.stderr
+    assert "line 1 cannot reach between its ends" in run.stderr and path in run.stderr
+
+
+def test_missing_mooring_file_is_a_case_error(tmp_path):
+    text = '[[bodies]]\nname = "platform"\n[mooring]\nfile = "nowhere.dat"\n'
+    run = cli("run", str(write_case(tmp_path, text)), "--tmax", "1")
+    assert run.returncode == 2 and "mooring.file" in run.stderr and "nowhere.dat" in run.stderr
