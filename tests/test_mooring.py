@@ -240,6 +240,30 @@ def test_explicit_substeps_follow_moordyn(tmp_path):
     compare_with_moordyn(tmp_path, 40.0, "explicit")
 
 
+@pytest.mark.parametrize("scheme, parameter, h", [("explicit", 5e-4, 0.2), ("implicit", 1.0, 0.002)])
+def test_a_released_line_conserves_energy(scheme, parameter, h):
+    """No drag, no internal damping, no seabed: a line hung between two anchors, released from a
+    parabola (not its catenary), swings for 100 s; kinetic plus potential energy stays within 1 % of
+    the largest kinetic energy (explicit RK2 at 0.5 ms; implicit generalized-alpha without
+    dissipation, rho_inf = 1, at 2 ms)."""
+    from orcawind_mooring_lumped.native import EXPLICIT, IMPLICIT
+
+    points = [PointSpec(FIXED, (-200.0, 0.0, -50.0)), PointSpec(FIXED, (200.0, 0.0, -50.0))]
+    line = LineSpec(0, 1, 20, 430.0, 0.1, 100.0, 5e7, 0.0, 0.0, 0.0, 0.0, 0.0)
+    system = LumpedSystem(Environment(9.81, 1025.0, 1000.0), points, [line])
+    system.set_scheme(IMPLICIT if scheme == "implicit" else EXPLICIT, parameter, 1e-8)
+    system.set_coupled(np.zeros((0, 3)), np.zeros((0, 3)))
+    start = sum(system.energy())
+    drift, kinetic = [], []
+    for _ in range(int(round(100.0 / h))):
+        system.step(h, commit=True)
+        k, p = system.energy()
+        drift.append(k + p - start)
+        kinetic.append(k)
+    assert max(kinetic) > 1e7  # it does swing: 14 MJ at the bottom
+    assert np.abs(drift).max() < 0.01 * max(kinetic)
+
+
 def crossing_periods(t: np.ndarray, x: np.ndarray) -> np.ndarray:
     x = x - np.median(x[len(x) // 2 :])
     i = np.where((x[:-1] < 0) & (x[1:] >= 0))[0]

@@ -241,9 +241,7 @@ class Lumped:
                 moved = dict(bodies)
                 dq = np.zeros(6)
                 dq[j] = sign * step
-                moved[body] = BodyState(
-                    base.position + dq[:3], euler_to_matrix(*dq[3:]) @ base.orientation, euler=None
-                )
+                moved[body] = BodyState(base.position + dq[:3], euler_to_matrix(*dq[3:]) @ base.orientation, euler=None)
                 x, v = self._kinematics(moved)
                 self.system.set_coupled(x, 0.0 * v)
                 self.system.statics(1e-9 * self.weight, 1000)

@@ -164,6 +164,12 @@ class LumpedSystem:
         self._check(self._lib.lm_point_state(self._handle, point, self._pointer(x), self._pointer(v)), "point state")
         return x, v
 
+    def energy(self) -> tuple[float, float]:
+        """Kinetic and potential energy (J) at the last step's end."""
+        kinetic, potential = self._ffi.new("double*"), self._ffi.new("double*")
+        self._check(self._lib.lm_energy(self._handle, kinetic, potential), "energy")
+        return kinetic[0], potential[0]
+
     @property
     def iterations(self) -> int:
         return self._lib.lm_iterations(self._handle)

@@ -126,6 +126,11 @@ int lm_line_tensions(const lm_system* system, int line, double* tensions);
 int lm_line_end_forces(const lm_system* system, int line, double* end_a, double* end_b);
 int lm_point_state(const lm_system* system, int point, double* position, double* velocity);
 
+/* Kinetic energy of the free nodes (their mass matrices, added mass included) and potential energy of
+ * the whole system (weight less buoyancy about z = 0, axial strain, seabed springs), in J, at the last
+ * step's end state: with drag and damping off their sum is conserved. */
+int lm_energy(const lm_system* system, double* kinetic, double* potential);
+
 /* Newton iterations of the last step, or iterations of the last statics. */
 int lm_iterations(const lm_system* system);
 /* cffi-end */

@@ -133,4 +133,11 @@ LM_EXPORT int lm_point_state(const lm_system* system, int point, double* positio
     });
 }
 
+LM_EXPORT int lm_energy(const lm_system* system, double* kinetic, double* potential) {
+    return guarded(const_cast<lm_system*>(system), [&](lumped::System& s) {
+        if (!kinetic || !potential) throw std::invalid_argument("null array");
+        s.energy(*kinetic, *potential);
+    });
+}
+
 LM_EXPORT int lm_iterations(const lm_system* system) { return system ? system->system.iterations() : -1; }

@@ -277,6 +277,35 @@ void System::line_end_forces(int line, double* end_a, double* end_b) const {
     }
 }
 
+void System::energy(double& kinetic, double& potential) const {
+    const Loads& loads = trial_loads_;
+    kinetic = 0, potential = 0;
+    for (int n : unknown_nodes_) kinetic += 0.5 * vt_[n].dot(loads.mass[n] * vt_[n]);
+    const double rho = env_.water_density, g = env_.gravity;
+    for (const Line& line : lines_) {
+        const lm_line& s = line.spec;
+        const double wet = (s.mass_per_length - rho * line.area) * g;
+        for (int k = 0; k <= s.segments; ++k) {
+            const double share = (k == 0 || k == s.segments) ? 0.5 * line.l0 : line.l0;
+            const Vec3& p = xt_[line.node(k)];
+            potential += wet * share * p.z();
+            const double below = -env_.depth - p.z(), soft = line.contact_softening;
+            if (soft > 0 || below > 0) {  // the integral of the smoothed contact force over the depth
+                const double root = std::sqrt(below * below + soft * soft);
+                const double integral = soft > 0 ? 0.25 * (below * below + below * root + soft * soft * std::log((below + root) / soft)) : 0.5 * below * below;
+                potential += env_.seabed_stiffness * s.diameter * share * integral;
+            }
+        }
+        for (int k = 0; k < s.segments; ++k) {
+            const auto [na, nb] = segments_[line.first_segment + k];
+            const double stretch = (xt_[nb] - xt_[na]).norm() - line.l0;
+            if (stretch > 0) potential += 0.5 * s.ea / line.l0 * stretch * stretch;
+        }
+    }
+    for (int p = 0; p < point_count(); ++p)
+        potential += (points_[p].mass - rho * points_[p].volume) * g * xt_[p].z();
+}
+
 void System::point_state(int point, double* position, double* velocity) const {
     for (int i = 0; i < 3; ++i) {
         position[i] = xt_.at(point)[i];

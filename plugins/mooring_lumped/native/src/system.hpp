@@ -67,6 +67,7 @@ public:
     void line_end_forces(int line, double* end_a, double* end_b) const;
     void point_state(int point, double* position, double* velocity) const;
     int iterations() const { return iterations_; }
+    void energy(double& kinetic, double& potential) const;
 
     std::string error;
 
