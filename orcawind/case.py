@@ -39,7 +39,7 @@ SIMULATION = {
     "newton_tolerance": Option(
         "number",
         1e-4,
-        "generalized-alpha: Newton stops when its correction is below this fraction of the largest acceleration",
+        "generalized-alpha: Newton stops when its correction is below this fraction of the acceleration (2-norm)",
         positive=True,
     ),
 }

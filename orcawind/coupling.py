@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .bodies import DOF_NAMES, DOF_UNITS, MOTION_NAMES, MOTION_UNITS, BodyState, cross
+from .bodies import DOF_NAMES, DOF_UNITS, MOTION_NAMES, MOTION_UNITS, BodyState
 from .case import Case
 from .errors import CaseError
 from .integrate import BodySystem, FreeBody, GeneralizedAlpha, RungeKutta4
@@ -117,17 +117,17 @@ class Simulation:
         """Gravity, the body backends at the trial states, and the held turbine loads."""
         states = {b.name: b.motion.state(t) for b in self._prescribed}
         states.update({b.name: st for b, st in zip(self._free, free_states)})
-        g = self.case.gravity
         out = []
         for body, state, held in zip(self._free, free_states, self._held):
-            weight = np.array([0.0, 0.0, -body.mass.mass * g])
-            arm = state.orientation @ body.mass.cm
-            out.append(np.concatenate([weight, cross(arm, weight)]) + held)
+            weight = body.mass.mass * self.case.gravity
+            ax, ay, _ = (state.orientation @ body.mass.cm).tolist()  # the weight acts at the centre of mass
+            out.append(held + np.array([0.0, 0.0, -weight, -weight * ay, weight * ax, 0.0]))
         for _, backend in self.body_backends:
             loads = backend.trial_loads(t, states)
             for i, body in enumerate(self._free):
-                if body.name in loads:
-                    out[i] = out[i] + loads[body.name]
+                load = loads.get(body.name)
+                if load is not None:
+                    out[i] += load
         return out
 
     def _linearization(self) -> tuple[np.ndarray, np.ndarray]:
@@ -147,21 +147,30 @@ class Simulation:
             self._held[i] = sum((b.loads().get(body.name, np.zeros(6)) for _, b in self.turbines), np.zeros(6))
 
     def _sample(self, t: float, states: dict[str, BodyState]) -> tuple[list[str], list[str], list[float]]:
-        names, units, values = ["Time"], ["s"], [t]
-        for body, prefix in zip(self.case.bodies, self._body_prefix):
-            s = states[body.name]
-            q = s.dofs(body.position)
-            q[3:] = np.degrees(q[3:])
+        names, units = ["Time"], ["s"]
+        for prefix in self._body_prefix:
             names += [prefix + n for n in DOF_NAMES + MOTION_NAMES]
             units += list(DOF_UNITS + MOTION_UNITS)
-            values += q.tolist() + s.velocity.tolist() + np.degrees(s.angular_velocity).tolist()
-            values += s.acceleration.tolist() + np.degrees(s.angular_acceleration).tolist()
         for prefix, backend in self.backends:
             out, unit = backend.outputs(), backend.units()
             names += [prefix + n for n in out]
             units += [unit.get(n, "") for n in out]
-            values += list(out.values())
-        return names, units, values
+        return names, units, self._values(t, states)
+
+    def _values(self, t: float, states: dict[str, BodyState]) -> list[float]:
+        """The output row at t, in `_sample`'s order."""
+        values = [t]
+        for body in self.case.bodies:
+            s = states[body.name]
+            q = s.dofs(body.position)
+            q[3:] *= 180.0 / np.pi
+            rates = np.concatenate([s.velocity, s.angular_velocity, s.acceleration, s.angular_acceleration])
+            rates[3:6] *= 180.0 / np.pi
+            rates[9:] *= 180.0 / np.pi
+            values += q.tolist() + rates.tolist()
+        for _, backend in self.backends:
+            values += backend.outputs().values()
+        return values
 
     def run(self, out: Path | None = None, progress=None) -> Results:
         case = self.case
@@ -196,7 +205,7 @@ class Simulation:
                 states = self.states(t)
                 for _, backend in self.body_backends:
                     backend.advance(t, states)
-                values = self._sample(t, states)[2]
+                values = self._values(t, states)
                 row = [values[i] for i in keep]
                 rows.append(row)
                 if recorder:

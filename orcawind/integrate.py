@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .bodies import BodyState, MassProperties, cross
+from .bodies import BodyState, MassProperties
 from .errors import OrcawindError
 
 # (t, states) -> forces and moments on every free body about its reference point, global frame
@@ -66,9 +66,11 @@ class FreeBody:
 
     def __post_init__(self):
         m, c = self.mass.mass, self.mass.cm
+        self._inertia_body = self.mass.about(np.zeros(3))
         self._spatial = np.block(  # rigid-body mass matrix about the reference point, body frame
-            [[m * np.eye(3), -m * skew(c)], [m * skew(c), self.mass.about(np.zeros(3))]]
+            [[m * np.eye(3), -m * skew(c)], [m * skew(c), self._inertia_body]]
         )
+        self._first_moment = m * c
         self._rotation6 = np.zeros((6, 6))
 
     def state(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray | None = None, kin=None) -> BodyState:
@@ -82,16 +84,28 @@ class FreeBody:
     def equations(self, q: np.ndarray, qd: np.ndarray, force: np.ndarray, kin=None) -> tuple[np.ndarray, np.ndarray]:
         """(Mt, f) with Mt qdd = f: the generalized mass on the coordinates and the right-hand side."""
         r, e, edot = kin if kin is not None else rate_matrices(q, qd)
-        w = e @ qd[3:]
         rot = self._rotation6
         rot[:3, :3] = rot[3:, 3:] = r
         big = rot @ self._spatial @ rot.T + self.added_mass
-        m_c = r @ (self.mass.mass * self.mass.cm)  # first moment of mass, global
-        inertia = big[3:, 3:] - self.added_mass[3:, 3:]
-        gyro = np.concatenate([cross(w, cross(w, m_c)), cross(w, inertia @ w)])
+        rates = qd[3:]
+        wx, wy, wz = (e @ rates).tolist()
+        cx, cy, cz = (r @ self._first_moment).tolist()  # first moment of mass, global
+        ix, iy, iz = (r @ (self._inertia_body @ (r.T @ (e @ rates)))).tolist()  # inertia . w, global
+        ax, ay, az = wy * cz - wz * cy, wz * cx - wx * cz, wx * cy - wy * cx  # w x c
+        gyro = np.array(  # w x (w x c) and w x (I w)
+            [
+                wy * az - wz * ay,
+                wz * ax - wx * az,
+                wx * ay - wy * ax,
+                wy * iz - wz * iy,
+                wz * ix - wx * iz,
+                wx * iy - wy * ix,
+            ]
+        )
+        rotational = big[:, 3:]
         mt = big.copy()
-        mt[:, 3:] = big[:, 3:] @ e
-        return mt, force - gyro - big[:, 3:] @ (edot @ qd[3:])
+        mt[:, 3:] = rotational @ e
+        return mt, force - gyro - rotational @ (edot @ rates)
 
 
 class ConvergenceError(OrcawindError):
@@ -121,8 +135,10 @@ class BodySystem:
         ]
 
     def system(self, q, qd, forces: list[np.ndarray], kin=None) -> tuple[np.ndarray, np.ndarray]:
-        n = 6 * len(self.bodies)
         kin = kin or [None] * len(self.bodies)
+        if len(self.bodies) == 1:
+            return self.bodies[0].equations(q, qd, forces[0], kin[0])
+        n = 6 * len(self.bodies)
         mt, f = np.zeros((n, n)), np.zeros(n)
         for i, (b, force) in enumerate(zip(self.bodies, forces)):
             s = slice(6 * i, 6 * i + 6)
@@ -154,23 +170,25 @@ class GeneralizedAlpha:
         self, system: BodySystem, t: float, h: float, forces: ForceFunction, stiffness: np.ndarray, damping: np.ndarray
     ) -> None:
         """Modified Newton on the step's end accelerations; converged when the last correction is below
-        `tolerance` times the largest acceleration (the step's truncation error is far larger)."""
+        `tolerance` times the acceleration's norm (the step's truncation error is far larger)."""
         am, af, g, b = self.am, self.af, self.gamma, self.beta
         q0, qd0, a0 = system.q, system.qd, system.qdd
         mt0, f0 = self._mt_f
-        q_known = q0 + h * qd0 + h * h * (0.5 - b) * a0
-        qd_known = qd0 + h * (1 - g) * a0
-        history = am * mt0 @ a0 - af * f0
+        q_known = q0 + h * qd0 + (h * h * (0.5 - b)) * a0
+        qd_known = qd0 + (h * (1 - g)) * a0
+        history = am * (mt0 @ a0) - af * f0
         inverse = np.linalg.inv((1 - am) * mt0 + (1 - af) * (b * h * h * stiffness + g * h * damping))
+        to_position, to_velocity, mass_weight, force_weight = h * h * b, h * g, 1 - am, 1 - af
+        limit = self.tolerance**2
         a = a0.copy()
         self.iterations = 0
         while True:
             self.iterations += 1
-            q, qd = q_known + h * h * b * a, qd_known + h * g * a
+            q, qd = q_known + to_position * a, qd_known + to_velocity * a
             kin = system.kinematics(q, qd)  # trial states carry no accelerations: forces do not use them
             mt, f = system.system(q, qd, forces(t + h, system.states(q, qd, None, kin)), kin)
-            delta = inverse @ ((1 - am) * mt @ a - (1 - af) * f + history)
-            if np.abs(delta).max() <= self.tolerance * max(np.abs(a).max(), 1e-3):
+            delta = inverse @ (mass_weight * (mt @ a) - force_weight * f + history)
+            if delta @ delta <= limit * max(a @ a, 1e-6):
                 break  # the evaluated state, within tolerance of the answer, is the step's end
             if self.iterations == self.max_iter:
                 raise ConvergenceError(

@@ -126,6 +126,8 @@ class Cummins:
             radiation.omega, radiation.damping, self.h * np.arange(int(np.ceil(tmax / self.h)) + 1)
         )
         self._instant = 0.5 * self.h * kernel[0]  # the current velocity's weight
+        self._velocity_damping = self.linear_damping + self._instant
+        self._constant = self.buoyancy + self.preload
         markov = markov_parameters(kernel, self.h)
         if opts["radiation"] == "state-space":
             self.memory = StateSpace(markov, opts["radiation_states"], opts["radiation_fit_tolerance"])
@@ -178,9 +180,8 @@ class Cummins:
         state = bodies[self.body]
         q = state.dofs(self.origin)
         u = self._velocity(state)
-        radiation = self._instant @ u + self._past
-        viscous = self.linear_damping @ u + self.quadratic_damping @ (np.abs(u) * u)
-        load = self._wave(t)[1:] + self.buoyancy + self.preload - self.hydrostatics @ q - radiation - viscous
+        load = self._wave(t)[1:] + self._constant - self.hydrostatics @ q - self._velocity_damping @ u - self._past
+        load -= self.quadratic_damping @ (np.abs(u) * u)
         self._last_trial = (t, q, u, load)
         return {self.body: load}
 
