@@ -13,7 +13,8 @@ REQUIRED = object()
 
 @dataclass(frozen=True)
 class Option:
-    """One key of a case-file table. `kind`: number, integer, bool, string, vector, strings."""
+    """One key of a case-file table. `kind`: number, integer, bool, string, vector, strings, or tables
+    (a list of tables, each checked against `schema`)."""
 
     kind: str
     default: Any = REQUIRED
@@ -23,6 +24,7 @@ class Option:
     positive: bool = False
     choices: tuple = ()
     length: int | None = None  # for vectors
+    schema: Mapping[str, Option] | None = None  # for tables
 
     def expected(self) -> str:
         text = {
@@ -32,6 +34,7 @@ class Option:
             "string": "a string",
             "vector": f"a list of {self.length} numbers" if self.length else "a list of numbers",
             "strings": "a list of strings",
+            "tables": "a list of tables",
         }[self.kind]
         if self.positive:
             text = text.replace("a number", "a positive number").replace("an integer", "a positive integer")
@@ -72,6 +75,10 @@ class Option:
         elif self.kind == "strings":
             if not isinstance(value, list) or any(not isinstance(v, str) for v in value):
                 raise bad()
+        elif self.kind == "tables":
+            if not isinstance(value, list):
+                raise bad()
+            return [check_table(item, self.schema or {}, file, f"{key}[{i}]") for i, item in enumerate(value)]
         values = value if isinstance(value, list) else [value]
         if self.kind in ("number", "integer", "vector"):
             if self.positive and any(v <= 0 for v in values):
@@ -114,4 +121,6 @@ def describe(schema: Schema, prefix: str) -> list[str]:
             "required" if o.default is REQUIRED else f"`{o.default!r}`" if o.default is not None else "see meaning"
         )
         rows.append(f"| `{prefix}{key}` | {o.expected()} | {default} | {o.doc} |")
+        if o.kind == "tables":
+            rows += describe(o.schema or {}, f"{prefix}{key}[].")
     return rows

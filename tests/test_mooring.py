@@ -341,3 +341,109 @@ def test_missing_mooring_file_is_a_case_error(tmp_path):
     text = '[[bodies]]\nname = "platform"\n[mooring]\nfile = "nowhere.dat"\n'
     run = cli("run", str(write_case(tmp_path, text)), "--tmax", "1")
     assert run.returncode == 2 and "mooring.file" in run.stderr and "nowhere.dat" in run.stderr
+
+
+# --- winches ---------------------------------------------------------------------------------------
+
+CLUMP_MASS, CLUMP_VOLUME = 5000.0, 0.5  # kg, m^3
+
+
+def winch_system(mode: str = "fixed", value: float = 0.0):
+    """A drum and two pulleys on a body (coupled points), a clump weight hanging from the last pulley
+    on a winch wire; no lines."""
+    from orcawind_mooring_lumped.native import FREE
+
+    points = [
+        PointSpec(COUPLED, (0.0, 0.0, -5.0)),
+        PointSpec(COUPLED, (10.0, 0.0, -5.0)),
+        PointSpec(COUPLED, (20.0, 0.0, -5.0)),
+        PointSpec(FREE, (20.0, 0.0, -30.0), mass=CLUMP_MASS, volume=CLUMP_VOLUME),
+    ]
+    system = LumpedSystem(Environment(9.81, 1025.0, 500.0), points, [])
+    winch = system.add_winch([0, 1, 2, 3], mode, ea=1e8, length=45.0, value=value)
+    return system, winch, np.array([p.position for p in points[:3]])
+
+
+def test_clump_weight_on_a_winch_over_two_pulleys():
+    """Frictionless pulleys: the wire's tension is the clump's submerged weight; lifting drum and pulleys
+    together lifts the clump by as much; lifting the pulleys alone lifts it by their rise plus what
+    the wire's upper parts gained (its length is fixed)."""
+    weight = (CLUMP_MASS - 1025.0 * CLUMP_VOLUME) * 9.81
+    system, winch, base = winch_system()
+    system.set_coupled(base, np.zeros((3, 3)))
+    system.statics(1e-6)
+    tension, unstretched, length = system.winch_state(winch)
+    assert abs(tension / weight - 1) < 1e-9
+    assert abs(length - unstretched * (1 + weight / 1e8)) < 1e-9
+    start = system.point_state(3)[0]
+    for lift in (2.0, 5.0):
+        system.set_coupled(base + [0.0, 0.0, lift], np.zeros((3, 3)))
+        system.statics(1e-6)
+        assert abs(system.point_state(3)[0][2] - start[2] - lift) < 1e-6
+        assert abs(system.winch_state(winch)[0] / weight - 1) < 1e-9
+    system.set_coupled(base + [[0, 0, 0], [0, 0, 3.0], [0, 0, 3.0]], np.zeros((3, 3)))
+    system.statics(1e-6)
+    gained = np.hypot(10.0, 3.0) - 10.0  # drum to first pulley; the pulleys' span is unchanged
+    assert abs(system.point_state(3)[0][2] - start[2] - (3.0 + gained)) < 1e-6
+
+
+def test_constant_tension_and_payout_winches():
+    """A constant-tension winch holds its tension whatever the clump does (here: lighter than the
+    tension, the clump rises to the pulley's level and the wire's tension is still the set one); a
+    payout winch lowers the clump at its rate."""
+    system, winch, base = winch_system("tension", 1.0e4)
+    system.set_coupled(base, np.zeros((3, 3)))
+    system.step(0.2, commit=True)
+    assert system.winch_state(winch)[0] == 1.0e4
+    system, winch, base = winch_system("payout", 0.5)  # m/s
+    system.set_coupled(base, np.zeros((3, 3)))
+    system.statics(1e-6)
+    start = system.point_state(3)[0][2]
+    for _ in range(100):  # 20 s: 10 m paid out, slowly enough to stay quasi-static
+        system.set_coupled(base, np.zeros((3, 3)))
+        system.step(0.2, commit=True)
+    assert abs(start - system.point_state(3)[0][2] - 10.0) < 0.05
+
+
+def test_winch_from_a_case_file(tmp_path):
+    """The case file's [[mooring.winches]]: over the deck's mooring, a clump on a wire from a drum over
+    two pulleys on the platform; WINCHTEN1 is its submerged weight, POINT9PZ its depth, and the
+    platform heaving 2 m up lifts it by 2 m."""
+    text = open(moordyn_file()).read()
+    extra = (
+        "7   Vessel   0.0  0.0  -5.0   0 0 0 0\n8   Vessel  10.0  0.0  -5.0   0 0 0 0\n"
+        f"9   Vessel  20.0  0.0  -5.0   0 0 0 0\n10  Free    20.0  0.0 -30.0   {CLUMP_MASS} {CLUMP_VOLUME} 0 0\n"
+    )
+    anchor = "6   Fixed   418.800 -725.383 -200.000    0    0    0    0\n"
+    text = text.replace(anchor, anchor + extra)
+    (tmp_path / "winch.dat").write_text(text)
+    case = """
+[simulation]
+tmax = 0.4
+[[bodies]]
+name = "platform"
+[bodies.motion]
+offset = [0, 0, {heave}, 0, 0, 0]
+[mooring]
+file = "winch.dat"
+depth = 200.0
+[[mooring.winches]]
+path = [7, 8, 9, 10]
+length = 45.0
+"""
+    weight = (CLUMP_MASS - 1025.0 * CLUMP_VOLUME) * 9.81
+    down = run_case(tmp_path, case.format(heave=0.0))
+    up = run_case(tmp_path, case.format(heave=2.0))
+    assert abs(down["WINCHTEN1"][0] / weight - 1) < 1e-6
+    assert abs(up["POINT10PZ"][0] - down["POINT10PZ"][0] - 2.0) < 1e-6
+
+
+@pytest.mark.parametrize(
+    "path, expected",
+    [("[1, 42, 3]", "no point 42"), ("[1]", "the drum and the end at least"), ("[1, 1]", "appears twice")],
+)
+def test_bad_winch_paths_are_case_errors(tmp_path, path, expected):
+    text = f'[[bodies]]\nname = "platform"\n[mooring]\n[[mooring.winches]]\npath = {path}\n'
+    run = cli("run", str(write_case(tmp_path, text)), "--tmax", "1")
+    assert run.returncode == 2 and "Traceback" not in run.stderr
+    assert expected in run.stderr and ("mooring.winches[0].path" in run.stderr or "winch 1" in run.stderr)

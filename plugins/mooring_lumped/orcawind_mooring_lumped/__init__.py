@@ -24,6 +24,28 @@ from orcawind.schema import Option
 
 from .native import COUPLED, EXPLICIT, FIXED, FREE, IMPLICIT, Environment, LineSpec, LumpedSystem, PointSpec
 
+WINCH = {
+    "path": Option(
+        "vector", doc="point IDs of the MoorDyn file: the drum, the pulleys in order, the end (e.g. a clump weight)"
+    ),
+    "mode": Option(
+        "string",
+        "fixed",
+        "unstretched length `fixed`, growing at `rate` (`payout`), or a constant `tension`",
+        choices=("fixed", "payout", "tension"),
+    ),
+    "length": Option(
+        "number",
+        None,
+        "unstretched length at t = 0; default the wire's length in the file's geometry",
+        "m",
+        positive=True,
+    ),
+    "rate": Option("number", 0.0, "payout: rate of the unstretched length", "m/s"),
+    "tension": Option("number", 0.0, "tension: the winch's constant tension", "N", minimum=0.0),
+    "ea": Option("number", 1.0e9, "fixed, payout: axial stiffness of the wire", "N", positive=True),
+    "damping": Option("number", 0.0, "fixed, payout: axial damping, as BA", "N s", minimum=0.0),
+}
 OPTIONS = {
     "file": Option(
         "string",
@@ -47,6 +69,7 @@ OPTIONS = {
     "substep": Option("number", None, "explicit: largest sub-step; default the file's dtM", "s", positive=True),
     "statics": Option("bool", True, "solve the static equilibrium of the lines before the run"),
     "current": Option("vector", [0.0, 0.0, 0.0], "uniform current velocity", "m/s", length=3),
+    "winches": Option("tables", [], "winch wires over pulleys (`[[mooring.winches]]` tables)", schema=WINCH),
 }
 ANCHORED = ("fixed", "anchor")
 MOVING = ("vessel", "coupled")
@@ -120,6 +143,23 @@ class Lumped:
             self.system.set_scheme(EXPLICIT, substep, opts["tolerance"])
         else:
             self.system.set_scheme(IMPLICIT, opts["spectral_radius"], opts["tolerance"])
+        self.winches = []
+        for k, winch in enumerate(opts["winches"]):
+            path = []
+            for point in winch["path"]:
+                if point != int(point) or int(point) not in md.points:
+                    raise ctx.error(f"winches[{k}].path", f"no point {point:g} in {path} (points: {ids})")
+                path.append(ids.index(int(point)))
+            if len(path) < 2:
+                raise ctx.error(f"winches[{k}].path", "expected the drum and the end at least")
+            length = winch["length"] or sum(
+                np.linalg.norm(np.subtract(points[b].position, points[a].position)) for a, b in zip(path, path[1:])
+            )
+            value = winch["rate"] if winch["mode"] == "payout" else winch["tension"]
+            self.winches.append(
+                self.system.add_winch(path, winch["mode"], winch["ea"], winch["damping"], length, value)
+            )
+        self.free_points = [p.id for p in md.points.values() if p.attachment in ("free", "connect")]
         self.statics = opts["statics"]
         self.ids = ids
         self.local = {p.id: np.array(p.position, float) for p in md.points.values() if p.id in self.bodies}
@@ -262,10 +302,17 @@ class Lumped:
             fair, anchor = (b, a) if end else (a, b)
             out[f"FAIRTEN{i + 1}"] = float(np.linalg.norm(fair))
             out[f"ANCHTEN{i + 1}"] = float(np.linalg.norm(anchor))
+        for k, winch in enumerate(self.winches):
+            tension, unstretched, _ = self.system.winch_state(winch)
+            out[f"WINCHTEN{k + 1}"], out[f"WINCHLEN{k + 1}"] = tension, unstretched
+        for pid in self.free_points:
+            position = self.system.point_state(self.ids.index(pid))[0]
+            for axis, value in zip("XYZ", position.tolist()):
+                out[f"POINT{pid}P{axis}"] = value
         return out
 
     def units(self) -> dict[str, str]:
-        return {k: "N" for k in self.outputs()}
+        return {k: "N" if "TEN" in k else "m" for k in self.outputs()}
 
     def finalize(self) -> None:
         pass

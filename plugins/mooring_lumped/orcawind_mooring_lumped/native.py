@@ -16,6 +16,7 @@ from orcawind.errors import OrcawindError
 
 FIXED, COUPLED, FREE = 0, 1, 2
 IMPLICIT, EXPLICIT = 0, 1
+WINCH_MODES = {"fixed": 0, "payout": 1, "tension": 2}
 
 
 class MooringError(OrcawindError):
@@ -109,6 +110,25 @@ class LumpedSystem:
 
     def _pointer(self, array: np.ndarray):
         return self._ffi.cast("double*", self._ffi.from_buffer(array))
+
+    def add_winch(
+        self, path: list[int], mode: str, ea: float = 0.0, damping: float = 0.0, length: float = 0.0, value: float = 0.0
+    ) -> int:
+        """A winch wire over `path` (point indices: drum, pulleys, end); `value` is the payout rate
+        (m/s) or the tension (N) by mode. Returns its index."""
+        index = self._ffi.new("int*")
+        cpath = self._ffi.new("int[]", list(path))
+        status = self._lib.lm_add_winch(
+            self._handle, cpath, len(path), WINCH_MODES[mode], ea, damping, length, value, index
+        )
+        self._check(status, "winch")
+        return index[0]
+
+    def winch_state(self, winch: int) -> tuple[float, float, float]:
+        """Tension (N), unstretched and geometric length (m)."""
+        out = [self._ffi.new("double*") for _ in range(3)]
+        self._check(self._lib.lm_winch_state(self._handle, winch, *out), "winch state")
+        return out[0][0], out[1][0], out[2][0]
 
     def set_scheme(self, scheme: int, parameter: float, tolerance: float) -> None:
         self._check(self._lib.lm_set_scheme(self._handle, scheme, parameter, tolerance), "scheme")

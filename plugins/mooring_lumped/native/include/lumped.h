@@ -81,6 +81,12 @@ typedef struct {
     double cd_axial, ca_axial;
 } lm_line;
 
+typedef enum {
+    LM_WINCH_FIXED = 0,   /* a constant unstretched length */
+    LM_WINCH_PAYOUT = 1,  /* the unstretched length grows at a constant rate */
+    LM_WINCH_TENSION = 2  /* a constant tension, whatever the length */
+} lm_winch_mode;
+
 /* An opaque mooring system. */
 typedef struct lm_system lm_system;
 
@@ -89,6 +95,16 @@ lm_system* lm_create(const lm_environment* environment, const lm_point* points, 
                      const lm_line* lines, int line_count, char* error, int error_size);
 void lm_destroy(lm_system* system);
 const char* lm_last_error(const lm_system* system);
+
+/* A winch wire: massless, elastic (EA, damping in N s), from path[0] (the drum) over the frictionless
+ * pulleys path[1..count-2] to path[count-1]; the same tension on every part, each pulley loaded
+ * along the bisector of its two parts. `length` is the unstretched length at t = 0, `value` the
+ * payout rate (m/s) or the tension (N) by mode. Add winches before the first statics or step.
+ * Returns the winch's index through `index`. */
+int lm_add_winch(lm_system* system, const int* path, int count, int mode, double ea, double damping, double length,
+                 double value, int* index);
+/* Tension (N), unstretched length and geometric length (m) of a winch wire at the last step's end. */
+int lm_winch_state(const lm_system* system, int winch, double* tension, double* unstretched, double* length);
 
 /* Time integration: the scheme, generalized-alpha's spectral radius (implicit) or the largest
  * sub-step in s (explicit), and the implicit scheme's Newton position tolerance in m. */

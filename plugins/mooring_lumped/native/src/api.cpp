@@ -62,6 +62,22 @@ LM_EXPORT void lm_destroy(lm_system* system) { delete system; }
 
 LM_EXPORT const char* lm_last_error(const lm_system* system) { return system ? system->system.error.c_str() : "null system"; }
 
+LM_EXPORT int lm_add_winch(lm_system* system, const int* path, int count, int mode, double ea, double damping,
+                           double length, double value, int* index) {
+    return guarded(system, [&](lumped::System& s) {
+        const int w = s.add_winch(path, count, mode, ea, damping, length, value);
+        if (index) *index = w;
+    });
+}
+
+LM_EXPORT int lm_winch_state(const lm_system* system, int winch, double* tension, double* unstretched,
+                             double* length) {
+    return guarded(const_cast<lm_system*>(system), [&](lumped::System& s) {
+        if (!tension || !unstretched || !length) throw std::invalid_argument("null array");
+        s.winch_state(winch, tension, unstretched, length);
+    });
+}
+
 LM_EXPORT int lm_set_scheme(lm_system* system, int scheme, double parameter, double tolerance) {
     return guarded(system, [&](lumped::System& s) { s.set_scheme(scheme, parameter, tolerance); });
 }

@@ -51,6 +51,7 @@ double System::statics(double tolerance, int max_iterations) {
     // (a singular K) still converge from the initial shape.
     std::fill(v_.begin(), v_.end(), Vec3::Zero());
     started_ = false;
+    evaluation_time_ = time_;
     double tau = 0.05, previous = -1;
     Eigen::VectorXd residual(3 * unknown_count());
     iterations_ = 0;
@@ -76,8 +77,9 @@ double System::statics(double tolerance, int max_iterations) {
         }
         delta_ = solver_.solve(residual);
         // keep each node's move within a segment length's fraction: a guard for the first, far steps
-        double reach = 0;
+        double reach = 1.0;  // m
         for (const Line& line : lines_) reach = std::max(reach, line.l0);
+        for (const Winch& winch : winches_) reach = std::max(reach, 0.1 * winch.length);
         const double scale = std::min(1.0, 0.25 * reach / std::max(largest(delta_), 1e-300));
         for (int u = 0; u < unknown_count(); ++u) x_[unknown_nodes_[u]] += scale * delta_.segment<3>(3 * u);
         ++iterations_;
@@ -98,6 +100,7 @@ double System::statics(double tolerance, int max_iterations) {
 void System::step(double h, bool commit) {
     if (!(h > 0)) throw std::invalid_argument("the step must be > 0");
     if (!started_) {  // the committed state's loads and accelerations, once
+        evaluation_time_ = time_;
         evaluate(x_, v_, loads_);
         for (int n = 0; n < node_count(); ++n) {
             force_n_[n] = loads_.force[n];
@@ -106,6 +109,8 @@ void System::step(double h, bool commit) {
         }
         started_ = true;
     }
+    step_ = h;
+    evaluation_time_ = time_ + h;
     if (scheme_ == LM_IMPLICIT)
         implicit_step(h);
     else
@@ -124,6 +129,7 @@ void System::commit() {
         inertia_n_[n] = loads_.mass[n] * a_[n];
     }
     coupled_x0_ = coupled_x1_, coupled_v0_ = coupled_v1_;
+    time_ += step_;
     trial_ = false;
 }
 
@@ -193,6 +199,7 @@ void System::explicit_step(double h) {
     x = x_, v = v_, xm = x_, vm = v_, am = a_;
     for (int s = 0; s < count; ++s) {
         place_coupled(double(s) / count, h, x, v);
+        evaluation_time_ = time_ + s * dt;
         accelerations(x, v, a, trial_loads_);
         xm = x, vm = v;
         for (int n : unknown_nodes_) {
@@ -200,6 +207,7 @@ void System::explicit_step(double h) {
             vm[n] = v[n] + 0.5 * dt * a[n];
         }
         place_coupled((s + 0.5) / count, h, xm, vm);
+        evaluation_time_ = time_ + (s + 0.5) * dt;
         accelerations(xm, vm, am, trial_loads_);
         for (int n : unknown_nodes_) {
             x[n] += dt * vm[n];
@@ -207,6 +215,7 @@ void System::explicit_step(double h) {
         }
     }
     place_coupled(1.0, h, x, v);
+    evaluation_time_ = time_ + h;
     accelerations(x, v, a, trial_loads_);
     for (int c = 0; c < coupled_count(); ++c) a[coupled_[c]] = (coupled_v1_[c] - coupled_v0_[c]) / h;
     iterations_ = count;
@@ -239,6 +248,17 @@ void System::coupled_stiffness(bool dynamic, double h, double* out) {
             if (slot[q] >= 0) kcc.block<3, 3>(3 * slot[p], 3 * slot[q]) -= k;
             if (unknown_[q] >= 0) kfc.block<3, 3>(3 * unknown_[q], 3 * slot[p]) -= k;
         }
+    }
+    for (std::size_t w = 0; w < winches_.size(); ++w) {
+        const std::vector<int>& path = winches_[w].path;
+        for (std::size_t a = 0; a < path.size(); ++a)
+            for (std::size_t b = 0; b < path.size(); ++b) {
+                const int p = path[a], q = path[b];
+                if (slot[q] < 0) continue;
+                const Mat3 k = winch_block(loads, w, a, b, 0.0, 1.0);
+                if (slot[p] >= 0) kcc.block<3, 3>(3 * slot[p], 3 * slot[q]) += k;
+                if (unknown_[p] >= 0) kfc.block<3, 3>(3 * unknown_[p], 3 * slot[q]) += k;
+            }
     }
     double weight = 1.0;
     if (nu > 0) {
@@ -304,6 +324,13 @@ void System::energy(double& kinetic, double& potential) const {
     }
     for (int p = 0; p < point_count(); ++p)
         potential += (points_[p].mass - rho * points_[p].volume) * g * xt_[p].z();
+    for (std::size_t w = 0; w < winches_.size(); ++w) {  // a constant tension's work, or the wire's strain
+        const double length = loads.winch_length[w], unstretched = loads.winch_unstretched[w];
+        if (winches_[w].mode == LM_WINCH_TENSION)
+            potential += winches_[w].value * length;
+        else if (length > unstretched)
+            potential += 0.5 * winches_[w].ea / unstretched * (length - unstretched) * (length - unstretched);
+    }
 }
 
 void System::point_state(int point, double* position, double* velocity) const {

@@ -36,6 +36,21 @@ void Loads::resize(std::size_t nodes, std::size_t segments) {
     tension.assign(segments, 0.0);
 }
 
+void Loads::resize_winches(const std::vector<Winch>& winches) {
+    const std::size_t n = winches.size();
+    winch_tension.assign(n, 0.0);
+    winch_unstretched.assign(n, 0.0);
+    winch_length.assign(n, 0.0);
+    winch_axial_stiffness.assign(n, 0.0);
+    winch_axial_damping.assign(n, 0.0);
+    winch_gradient.resize(n);
+    winch_geometric.resize(n);
+    for (std::size_t w = 0; w < n; ++w) {
+        winch_gradient[w].assign(winches[w].path.size(), Vec3::Zero());
+        winch_geometric[w].assign(winches[w].path.size() - 1, Mat3::Zero());
+    }
+}
+
 void Loads::resize_ends(std::size_t lines) {
     end_force.assign(2 * lines, Vec3::Zero());
     end_mass.assign(2 * lines, Mat3::Zero());
@@ -44,7 +59,7 @@ void Loads::resize_ends(std::size_t lines) {
 System::System(const lm_environment& env, const lm_point* points, int point_count, const lm_line* lines,
                int line_count)
     : env_(env), points_(points, points + point_count) {
-    if (point_count < 2 || line_count < 1) throw std::invalid_argument("a mooring needs two points and a line");
+    if (point_count < 1 || line_count < 0) throw std::invalid_argument("a mooring needs points (and lines or winches)");
     if (!(env.gravity >= 0) || !(env.water_density > 0) || !(env.depth > 0) || !(env.seabed_stiffness >= 0) ||
         !(env.seabed_damping >= 0))
         throw std::invalid_argument("environment: gravity >= 0, density > 0, depth > 0, seabed terms >= 0 expected");
@@ -130,6 +145,38 @@ void System::set_scheme(int scheme, double parameter, double tolerance) {
     } else {
         max_substep_ = parameter;
     }
+}
+
+int System::add_winch(const int* path, int count, int mode, double ea, double damping, double length, double value) {
+    const std::string what = "winch " + std::to_string(winches_.size() + 1) + ": ";
+    if (started_) throw std::invalid_argument(what + "add winches before the first step");
+    if (!path || count < 2) throw std::invalid_argument(what + "a path of at least two points (drum and end) expected");
+    std::vector<int> points(path, path + count);
+    for (int k = 0; k < count; ++k) {
+        if (points[k] < 0 || points[k] >= point_count())
+            throw std::invalid_argument(what + "path point " + std::to_string(points[k]) + " is not one of the " +
+                                        std::to_string(point_count()) + " points");
+        for (int j = 0; j < k; ++j)
+            if (points[j] == points[k]) throw std::invalid_argument(what + "a point appears twice in its path");
+    }
+    if (mode < LM_WINCH_FIXED || mode > LM_WINCH_TENSION)
+        throw std::invalid_argument(what + "mode must be fixed, payout or tension");
+    if (mode == LM_WINCH_TENSION ? !(value >= 0) : !(ea > 0 && length > 0 && damping >= 0 && std::isfinite(value)))
+        throw std::invalid_argument(what + (mode == LM_WINCH_TENSION ? "the tension must be >= 0"
+                                                                      : "EA and length > 0, damping >= 0 expected"));
+    winches_.push_back({points, mode, ea, damping, length, value});
+    loads_.resize_winches(winches_);
+    trial_loads_.resize_winches(winches_);
+    build_pattern();
+    return static_cast<int>(winches_.size()) - 1;
+}
+
+void System::winch_state(int winch, double* tension, double* unstretched, double* length) const {
+    const std::size_t w = static_cast<std::size_t>(winch);
+    if (winch < 0 || w >= winches_.size()) throw std::out_of_range("winch " + std::to_string(winch));
+    *tension = trial_loads_.winch_tension[w];
+    *unstretched = trial_loads_.winch_unstretched[w];
+    *length = trial_loads_.winch_length[w];
 }
 
 // Inner nodes where statics can start from anywhere: a line with an end on the seabed lies along it
@@ -253,6 +300,42 @@ void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Lo
         out.force[p] += drag * relative.norm() * relative;
         out.damping[p] += drag * 2.0 * relative.norm() * Mat3::Identity();
     }
+    // winch wires: F_i = -T dL/dx_i over the path, L the wire's geometric length
+    for (std::size_t w = 0; w < winches_.size(); ++w) {
+        const Winch& winch = winches_[w];
+        const std::size_t m = winch.path.size();
+        std::vector<Vec3>& gradient = out.winch_gradient[w];
+        for (Vec3& g : gradient) g.setZero();
+        double length = 0, rate = 0;
+        for (std::size_t k = 0; k + 1 < m; ++k) {
+            const int a = winch.path[k], b = winch.path[k + 1];
+            const Vec3 d = x[b] - x[a];
+            const double l = std::max(d.norm(), 1e-9);
+            const Vec3 e = d / l;
+            length += l;
+            rate += e.dot(v[b] - v[a]);
+            gradient[k] -= e;
+            gradient[k + 1] += e;
+            out.winch_geometric[w][k] = (Mat3::Identity() - e * e.transpose()) / l;
+        }
+        const double unstretched =
+            winch.mode == LM_WINCH_PAYOUT ? winch.length + winch.value * evaluation_time_ : winch.length;
+        double tension = 0, dt_dl = 0, dt_drate = 0;
+        if (winch.mode == LM_WINCH_TENSION) {
+            tension = winch.value;
+        } else if (length > unstretched && unstretched > 0) {
+            tension = winch.ea * (length - unstretched) / unstretched + winch.damping * rate / unstretched;
+            dt_dl = winch.ea / unstretched, dt_drate = winch.damping / unstretched;
+            if (tension < 0) tension = dt_dl = dt_drate = 0;  // the damping cannot push
+        }
+        out.winch_tension[w] = tension;
+        out.winch_unstretched[w] = winch.mode == LM_WINCH_TENSION ? length : unstretched;
+        out.winch_length[w] = length;
+        out.winch_axial_stiffness[w] = dt_dl;
+        out.winch_axial_damping[w] = dt_drate;
+        for (std::size_t k = 0; k < m; ++k) out.force[winch.path[k]] -= tension * gradient[k];
+        for (Mat3& g : out.winch_geometric[w]) g *= tension;
+    }
 }
 
 void System::build_pattern() {
@@ -270,6 +353,12 @@ void System::build_pattern() {
                 entries.emplace_back(3 * ub + i, 3 * ua + j, 0.0);
             }
     }
+    for (const Winch& winch : winches_)  // the axial term couples every pair of points on a wire
+        for (int p : winch.path)
+            for (int q : winch.path)
+                if (p != q && unknown_[p] >= 0 && unknown_[q] >= 0)
+                    for (int i = 0; i < 3; ++i)
+                        for (int j = 0; j < 3; ++j) entries.emplace_back(3 * unknown_[p] + i, 3 * unknown_[q] + j, 0.0);
     jacobian_.resize(n, n);
     jacobian_.setFromTriplets(entries.begin(), entries.end());  // duplicates (two lines on a pair) sum
     jacobian_.makeCompressed();
@@ -288,7 +377,38 @@ void System::build_pattern() {
                 lower_entries_[s][3 * i + j] = &jacobian_.coeffRef(3 * ub + i, 3 * ua + j);
             }
     }
+    winch_entries_.assign(winches_.size(), {});
+    for (std::size_t w = 0; w < winches_.size(); ++w) {
+        const std::vector<int>& path = winches_[w].path;
+        winch_entries_[w].assign(path.size() * path.size(), {});
+        for (std::size_t a = 0; a < path.size(); ++a)
+            for (std::size_t b = 0; b < path.size(); ++b) {
+                const int ua = unknown_[path[a]], ub = unknown_[path[b]];
+                if (ua < 0 || ub < 0) continue;
+                for (int i = 0; i < 3; ++i)
+                    for (int j = 0; j < 3; ++j)
+                        winch_entries_[w][a * path.size() + b][3 * i + j] = &jacobian_.coeffRef(3 * ua + i, 3 * ub + j);
+            }
+    }
     if (n > 0) solver_.analyzePattern(jacobian_);
+}
+
+Mat3 System::winch_block(const Loads& loads, std::size_t w, std::size_t a, std::size_t b, double damping_weight,
+                         double stiffness_weight) const {
+    // K_ab = dT/dL g_a g_b^T + T d2L/dx_a dx_b, C_ab = dT/d(dL/dt) g_a g_b^T
+    const std::vector<Vec3>& g = loads.winch_gradient[w];
+    Mat3 block = (stiffness_weight * loads.winch_axial_stiffness[w] + damping_weight * loads.winch_axial_damping[w]) *
+                 g[a] * g[b].transpose();
+    const std::vector<Mat3>& geometric = loads.winch_geometric[w];
+    if (a == b) {
+        if (a > 0) block += stiffness_weight * geometric[a - 1];
+        if (a < geometric.size()) block += stiffness_weight * geometric[a];
+    } else if (b == a + 1) {
+        block -= stiffness_weight * geometric[a];
+    } else if (a == b + 1) {
+        block -= stiffness_weight * geometric[b];
+    }
+    return block;
 }
 
 void System::factorize(const Loads& loads, double mass_weight, double damping_weight, double stiffness_weight) {
@@ -311,6 +431,17 @@ void System::factorize(const Loads& loads, double mass_weight, double damping_we
                     *upper_entries_[s][3 * i + j] -= block(i, j);
                     *lower_entries_[s][3 * i + j] -= block(i, j);
                 }
+            }
+    }
+    for (std::size_t w = 0; w < winches_.size(); ++w) {
+        const std::size_t m = winches_[w].path.size();
+        for (std::size_t a = 0; a < m; ++a)
+            for (std::size_t b = 0; b < m; ++b) {
+                const std::array<double*, 9>& entry = winch_entries_[w][a * m + b];
+                if (!entry[0]) continue;
+                const Mat3 block = winch_block(loads, w, a, b, damping_weight, stiffness_weight);
+                for (int i = 0; i < 3; ++i)
+                    for (int j = 0; j < 3; ++j) *entry[3 * i + j] += block(i, j);
             }
     }
     solver_.factorize(jacobian_);

@@ -29,6 +29,12 @@ struct Line {
     }
 };
 
+struct Winch {
+    std::vector<int> path;  // point indices: the drum, the pulleys, the end
+    int mode;
+    double ea, damping, length, value;  // value: payout rate or tension, by mode
+};
+
 // Loads and their derivatives at one state.
 struct Loads {
     std::vector<Vec3> force;      // per node
@@ -39,8 +45,14 @@ struct Loads {
     std::vector<double> tension;  // per segment, elastic + internal damping
     std::vector<Vec3> end_force;  // per line end (2 l: end A, 2 l + 1: end B): the line's load on its point
     std::vector<Mat3> end_mass;   // the line's mass lumped at that end
+    // per winch: tension, unstretched and geometric length, dL/dx of each path point, dT/dL and
+    // dT/d(dL/dt), and T (I - e e^T) / l of each part (the geometric stiffness)
+    std::vector<double> winch_tension, winch_unstretched, winch_length, winch_axial_stiffness, winch_axial_damping;
+    std::vector<std::vector<Vec3>> winch_gradient;
+    std::vector<std::vector<Mat3>> winch_geometric;
     void resize(std::size_t nodes, std::size_t segments);
     void resize_ends(std::size_t lines);
+    void resize_winches(const std::vector<Winch>& winches);
 };
 
 class System {
@@ -55,6 +67,8 @@ public:
     int point_count() const { return static_cast<int>(points_.size()); }
 
     void set_scheme(int scheme, double parameter, double tolerance);
+    int add_winch(const int* path, int count, int mode, double ea, double damping, double length, double value);
+    void winch_state(int winch, double* tension, double* unstretched, double* length) const;
     void set_coupled(const double* positions, const double* velocities);
     // Returns the largest residual force; throws on failure.
     double statics(double tolerance, int max_iterations);
@@ -76,6 +90,8 @@ private:
     void build_pattern();
     // J = mass_weight M + damping_weight C + stiffness_weight K over the unknowns, factorized
     void factorize(const Loads& loads, double mass_weight, double damping_weight, double stiffness_weight);
+    Mat3 winch_block(const Loads& loads, std::size_t winch, std::size_t a, std::size_t b, double damping_weight,
+                     double stiffness_weight) const;
     void implicit_step(double h);
     void explicit_step(double h);
     void accelerations(const std::vector<Vec3>& x, const std::vector<Vec3>& v, std::vector<Vec3>& a, Loads& work);
@@ -90,6 +106,9 @@ private:
     std::vector<int> unknown_;                   // per node: unknown index, or -1
     std::vector<int> unknown_nodes_;             // per unknown: node
     std::vector<int> coupled_;                   // coupled point (node) indices in order
+    std::vector<Winch> winches_;
+    double time_ = 0, evaluation_time_ = 0;      // committed time; the time `evaluate` works at
+    double step_ = 0;                            // of the waiting trial
 
     // committed state and the step's result
     std::vector<Vec3> x_, v_, a_;
@@ -109,6 +128,7 @@ private:
     Eigen::SparseMatrix<double> jacobian_;
     std::vector<std::array<double*, 9>> diagonal_entries_;  // per unknown
     std::vector<std::array<double*, 9>> upper_entries_, lower_entries_;  // per segment joining two unknowns
+    std::vector<std::vector<std::array<double*, 9>>> winch_entries_;     // per winch, per pair of path points
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
     Eigen::VectorXd rhs_, delta_;
 };
