@@ -446,4 +446,4 @@ def test_bad_winch_paths_are_case_errors(tmp_path, path, expected):
     text = f'[[bodies]]\nname = "platform"\n[mooring]\n[[mooring.winches]]\npath = {path}\n'
     run = cli("run", str(write_case(tmp_path, text)), "--tmax", "1")
     assert run.returncode == 2 and "Traceback" not in run.stderr
-    assert expected in run.stderr and ("mooring.winches[0].path" in run.stderr or "winch 1" in run.stderr)
+    assert expected in run.stderr and "mooring.winches[0]" in run.stderr

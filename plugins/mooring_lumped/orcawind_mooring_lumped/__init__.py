@@ -22,7 +22,18 @@ from orcawind.io.openfast import DeckFile
 from orcawind.plugins import BackendContext, BackendSpec, hookimpl
 from orcawind.schema import Option
 
-from .native import COUPLED, EXPLICIT, FIXED, FREE, IMPLICIT, Environment, LineSpec, LumpedSystem, PointSpec
+from .native import (
+    COUPLED,
+    EXPLICIT,
+    FIXED,
+    FREE,
+    IMPLICIT,
+    Environment,
+    LineSpec,
+    LumpedSystem,
+    MooringError,
+    PointSpec,
+)
 
 WINCH = {
     "path": Option(
@@ -156,9 +167,11 @@ class Lumped:
                 np.linalg.norm(np.subtract(points[b].position, points[a].position)) for a, b in zip(path, path[1:])
             )
             value = winch["rate"] if winch["mode"] == "payout" else winch["tension"]
-            self.winches.append(
-                self.system.add_winch(path, winch["mode"], winch["ea"], winch["damping"], length, value)
-            )
+            try:
+                index = self.system.add_winch(path, winch["mode"], winch["ea"], winch["damping"], length, value)
+            except MooringError as exc:
+                raise ctx.error(f"winches[{k}]", str(exc)) from None
+            self.winches.append(index)
         self.free_points = [p.id for p in md.points.values() if p.attachment in ("free", "connect")]
         self.statics = opts["statics"]
         self.ids = ids
