@@ -447,3 +447,32 @@ def test_bad_winch_paths_are_case_errors(tmp_path, path, expected):
     run = cli("run", str(write_case(tmp_path, text)), "--tmax", "1")
     assert run.returncode == 2 and "Traceback" not in run.stderr
     assert expected in run.stderr and "mooring.winches[0]" in run.stderr
+
+
+def test_moordyn_backend_agrees_with_the_lumped_one(tmp_path):
+    """The `moordyn` backend (MoorDyn itself, loosely coupled: its loads lag one host step) and `lumped`
+    on the same deck: a heave decay with the platform free, 150 s: periods within 1 %, heave
+    correlating > 0.99, fairlead tensions within 1 % once the release's first 20 s are past."""
+    text = f"""
+[simulation]
+tmax = 150.0
+[[bodies]]
+name = "platform"
+dynamics = "free"
+structure = "rosco:{DECK}"
+initial = [0, 0, 2, 0, 0, 0]
+[bodies.hydro]
+backend = "cummins"
+[mooring]
+backend = "{{backend}}"
+[output]
+channels = ["PtfmHeave", "FAIRTEN1", "FAIRTEN2"]
+"""
+    lumped = run_case(tmp_path, text.format(backend="lumped"))
+    moordyn = run_case(tmp_path, text.format(backend="moordyn"))
+    periods = [crossing_periods(r["Time"], r["PtfmHeave"]).mean() for r in (lumped, moordyn)]
+    assert abs(periods[1] / periods[0] - 1) < 0.01
+    late = lumped["Time"] > 20.0
+    assert np.corrcoef(lumped["PtfmHeave"], moordyn["PtfmHeave"])[0, 1] > 0.99
+    for channel in ("FAIRTEN1", "FAIRTEN2"):
+        assert np.abs(moordyn[channel] - lumped[channel])[late].max() < 0.01 * lumped[channel].mean()

@@ -22,6 +22,8 @@ from orcawind.io.openfast import DeckFile
 from orcawind.plugins import BackendContext, BackendSpec, hookimpl
 from orcawind.schema import Option
 
+from .moordyn_backend import OPTIONS as MOORDYN_OPTIONS
+from .moordyn_backend import MoorDyn
 from .native import (
     COUPLED,
     EXPLICIT,
@@ -340,5 +342,13 @@ def orcawind_backends() -> list[BackendSpec]:
             Lumped,
             OPTIONS,
             "Lumped-mass mooring lines from a MoorDyn input file, stepped implicitly with the host",
-        )
+        ),
+        BackendSpec(
+            "moordyn",
+            "mooring",
+            MoorDyn,
+            MOORDYN_OPTIONS,
+            "MoorDyn itself (the moordyn package) on a MoorDyn input file, coupled loosely: "
+            "its fairlead loads are held over each host step",
+        ),
     ]

@@ -111,8 +111,8 @@ int lm_winch_state(const lm_system* system, int winch, double* tension, double* 
 int lm_set_scheme(lm_system* system, int scheme, double parameter, double tolerance);
 
 /* Positions and velocities of the coupled points (3 each, in point order) at the end of the next
- * step; the step interpolates linearly from the committed ones. Before the first step, they are
- * also the committed ones. */
+ * step; the step moves them on the cubic Hermite path from the committed ones. Before the first
+ * statics or step they are also the committed ones; statics holds them where they were last set. */
 int lm_set_coupled(lm_system* system, const double* positions, const double* velocities);
 int lm_coupled_count(const lm_system* system);
 

@@ -23,13 +23,17 @@ void System::set_coupled(const double* positions, const double* velocities) {
         const Vec3 v(velocities[3 * c], velocities[3 * c + 1], velocities[3 * c + 2]);
         if (!p.allFinite() || !v.allFinite()) throw std::invalid_argument("non-finite coupled point kinematics");
         coupled_x1_[c] = p, coupled_v1_[c] = v;
-        if (!started_) {
-            coupled_x0_[c] = p, coupled_v0_[c] = v;
-            x_[coupled_[c]] = xt_[coupled_[c]] = p;
-            v_[coupled_[c]] = vt_[coupled_[c]] = v;
-        }
     }
-    if (!started_) evaluate(x_, v_, trial_loads_);  // loads of the state as it stands, before any step
+    if (fresh_) place_committed();  // nothing solved yet: this is where the system starts
+}
+
+void System::place_committed() {
+    for (int c = 0; c < coupled_count(); ++c) {
+        coupled_x0_[c] = x_[coupled_[c]] = xt_[coupled_[c]] = coupled_x1_[c];
+        coupled_v0_[c] = v_[coupled_[c]] = vt_[coupled_[c]] = coupled_v1_[c];
+    }
+    evaluation_time_ = time_;
+    evaluate(x_, v_, trial_loads_);  // loads of the state as it stands
 }
 
 // Coupled points at a fraction of the step: positions by the cubic Hermite of the end states,
@@ -49,7 +53,9 @@ double System::statics(double tolerance, int max_iterations) {
     // Pseudo-transient continuation (Kelley & Keyes 1998): Newton on F(x) = 0 with M / tau^2 added to
     // the tangent stiffness, tau growing as the residual falls, so that slack and grounded lines
     // (a singular K) still converge from the initial shape.
+    place_committed();  // statics holds the coupled points where they were last set, at rest
     std::fill(v_.begin(), v_.end(), Vec3::Zero());
+    for (Vec3& v : coupled_v0_) v.setZero();
     started_ = false;
     evaluation_time_ = time_;
     double tau = 0.05, previous = -1;
@@ -94,6 +100,7 @@ double System::statics(double tolerance, int max_iterations) {
     xt_ = x_, vt_ = v_, at_ = a_;
     trial_loads_ = loads_;
     trial_ = false;
+    fresh_ = false;
     return largest(residual);
 }
 
@@ -110,6 +117,7 @@ void System::step(double h, bool commit) {
         started_ = true;
     }
     step_ = h;
+    fresh_ = false;
     evaluation_time_ = time_ + h;
     if (scheme_ == LM_IMPLICIT)
         implicit_step(h);

@@ -96,6 +96,7 @@ private:
     void explicit_step(double h);
     void accelerations(const std::vector<Vec3>& x, const std::vector<Vec3>& v, std::vector<Vec3>& a, Loads& work);
     void place_coupled(double fraction, double h, std::vector<Vec3>& x, std::vector<Vec3>& v) const;
+    void place_committed();
     void initial_shape();
 
     lm_environment env_;
@@ -117,7 +118,8 @@ private:
     std::vector<Vec3> coupled_x0_, coupled_v0_, coupled_x1_, coupled_v1_;
     std::vector<Vec3> inertia_n_, force_n_;  // M a and F at the committed state (generalized-alpha)
     Loads loads_, trial_loads_;
-    bool started_ = false;
+    bool started_ = false;  // the committed accelerations and loads are known
+    bool fresh_ = true;     // neither statics nor a step yet: set_coupled also moves the committed state
     bool trial_ = false;  // a step's result waits in xt_, vt_, at_, trial_loads_
 
     int scheme_ = LM_IMPLICIT;
