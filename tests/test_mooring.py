@@ -476,3 +476,54 @@ channels = ["PtfmHeave", "FAIRTEN1", "FAIRTEN2"]
     assert np.corrcoef(lumped["PtfmHeave"], moordyn["PtfmHeave"])[0, 1] > 0.99
     for channel in ("FAIRTEN1", "FAIRTEN2"):
         assert np.abs(moordyn[channel] - lumped[channel])[late].max() < 0.01 * lumped[channel].mean()
+
+
+# --- seabed: slope and friction --------------------------------------------------------------------
+
+D, MASS, RHO, G = 0.1, 120.0, 1025.0, 9.81
+WET = (MASS - RHO * np.pi / 4 * D**2) * G  # N/m
+
+
+def test_a_line_on_a_sloped_seabed_hangs_its_weight_on_the_anchor():
+    """A line on a frictionless 10 deg slope, anchored at its top, its lower end free: in equilibrium it
+    lies straight down the slope and the anchor takes the whole down-slope weight w L sin(10 deg)."""
+    from orcawind_mooring_lumped.native import FREE
+
+    theta, depth, length = np.radians(10.0), 100.0, 200.0
+    down = np.array([-np.cos(theta), 0.0, -np.sin(theta)])
+    top = np.array([0.0, 0.0, -depth])
+    points = [PointSpec(FIXED, tuple(top)), PointSpec(FREE, tuple(top + 0.99 * length * down))]
+    line = LineSpec(0, 1, 40, length, D, MASS, 1e9, 0.0, 1.0, 1.0, 0.1, 0.1)
+    system = LumpedSystem(Environment(G, RHO, depth, seabed_slope=(np.tan(theta), 0.0)), points, [line])
+    system.statics(1e-9 * WET * length, 2000)
+    anchor = system.line_end_forces(0)[0]
+    assert abs(anchor @ down / (WET * length * np.sin(theta)) - 1) < 1e-6
+    end = system.point_state(1)[0]
+    assert np.linalg.norm(np.cross(end - top, down)) < 1e-3 * length  # straight down the slope
+
+
+def test_seabed_friction_on_a_dragged_chain():
+    """A chain lying on the seabed, dragged along its axis at 0.1 m/s (ten times the slip velocity):
+    the pull is the axial Coulomb friction of the whole chain, mu_axial w L, within 1.5 % (the tug's
+    own half segment, held on the plane, bears less than its weight); the transverse coefficient
+    plays no part."""
+    from orcawind_mooring_lumped.native import FREE
+
+    mu_across, mu_along, length, depth, speed = 0.3, 0.6, 100.0, 50.0, 0.1
+    from orcawind_mooring_lumped.native import EXPLICIT
+
+    points = [PointSpec(COUPLED, (0.0, 0.0, -depth)), PointSpec(FREE, (-length, 0.0, -depth))]
+    line = LineSpec(0, 1, 50, length, D, MASS, 1e9, -1.0, 0.0, 0.0, 0.0, 0.0)  # no drag; BA: critical
+    env = Environment(G, RHO, depth, friction=(mu_across, mu_along), slip_velocity=0.01)
+    system = LumpedSystem(env, points, [line])
+    system.set_scheme(EXPLICIT, 2e-4, 1e-6)  # a chain at rest on the bed jerked taut: sub-steps cope best
+    system.set_coupled(np.array([[0.0, 0.0, -depth]]), np.zeros((1, 3)))
+    h = 0.2
+    for n in range(1, 151):  # 30 s, the speed faded in over the first 5 s
+        t = n * h
+        x = speed * t * t / 10 if t < 5 else speed * (t - 2.5)
+        system.set_coupled(np.array([[x, 0.0, -depth]]), np.array([[speed * min(t / 5, 1.0), 0.0, 0.0]]))
+        system.step(h, commit=True)
+    pull = np.linalg.norm(system.coupled_forces()[0])
+    assert abs(pull / (mu_along * WET * length) - 1) < 0.015
+    assert abs(system.point_state(1)[1][0] - speed) < 1e-3  # the whole chain slides with the tug

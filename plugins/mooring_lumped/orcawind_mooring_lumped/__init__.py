@@ -82,6 +82,19 @@ OPTIONS = {
     "substep": Option("number", None, "explicit: largest sub-step; default the file's dtM", "s", positive=True),
     "statics": Option("bool", True, "solve the static equilibrium of the lines before the run"),
     "current": Option("vector", [0.0, 0.0, 0.0], "uniform current velocity", "m/s", length=3),
+    "seabed_slope": Option(
+        "vector", [0.0, 0.0], "dz/dx and dz/dy of the seabed plane through (0, 0, -depth)", length=2
+    ),
+    "friction": Option(
+        "vector",
+        None,
+        "seabed Coulomb friction coefficients across and along the line; default the file's mu_kT, mu_kA, else 0",
+        length=2,
+        minimum=0.0,
+    ),
+    "slip_velocity": Option(
+        "number", 0.01, "speed over which seabed friction builds up (smooth stick-slip)", "m/s", positive=True
+    ),
     "winches": Option("tables", [], "winch wires over pulleys (`[[mooring.winches]]` tables)", schema=WINCH),
 }
 ANCHORED = ("fixed", "anchor")
@@ -115,9 +128,13 @@ class Lumped:
             position = np.array(p.position, float)
             if kind == COUPLED:
                 position = states[self.bodies[p.id]].position + position
-            if kind == FIXED and position[2] < -depth - 1e-6:
+            slope = opts["seabed_slope"]
+            seabed = -depth + slope[0] * position[0] + slope[1] * position[1]
+            if kind == FIXED and position[2] < seabed - 1e-6:
                 raise DeckError(
-                    str(path), f"point {p.id} lies {-position[2]:g} m deep, below the seabed at {depth:g} m", p.line
+                    str(path),
+                    f"point {p.id} lies at z = {position[2]:g} m, below the seabed (z = {seabed:g} m)",
+                    p.line,
                 )
             points.append(PointSpec(kind, tuple(position), p.mass, p.volume, p.drag_area, p.added_mass))
         ids = list(md.points)
@@ -149,6 +166,9 @@ class Lumped:
             md.option("kbot", 3.0e6),
             md.option("cbot", 3.0e5),
             tuple(opts["current"]),
+            tuple(opts["seabed_slope"]),
+            tuple(opts["friction"] or (md.option("mu_kT", 0.0), md.option("mu_kA", 0.0))),
+            opts["slip_velocity"],
         )
         self.system = LumpedSystem(env, points, lines)
         substep = opts["substep"] or md.option("dtM", 1e-3)

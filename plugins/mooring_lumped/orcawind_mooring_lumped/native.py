@@ -47,6 +47,9 @@ class Environment:
     seabed_stiffness: float = 3.0e6  # Pa/m, MoorDyn's default kbot
     seabed_damping: float = 3.0e5  # Pa s/m, MoorDyn's default cbot
     current: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    seabed_slope: tuple[float, float] = (0.0, 0.0)  # dz/dx, dz/dy
+    friction: tuple[float, float] = (0.0, 0.0)  # Coulomb coefficients across and along the line
+    slip_velocity: float = 0.01  # m/s
 
 
 @dataclass
@@ -84,6 +87,8 @@ class LumpedSystem:
         for name in ("gravity", "water_density", "depth", "seabed_stiffness", "seabed_damping"):
             setattr(env, name, getattr(environment, name))
         env.current = list(environment.current)
+        env.seabed_slope, env.friction = list(environment.seabed_slope), list(environment.friction)
+        env.slip_velocity = environment.slip_velocity
         cpoints = ffi.new("lm_point[]", len(points))
         for c, p in zip(cpoints, points):
             c.kind, c.position = p.kind, list(p.position)

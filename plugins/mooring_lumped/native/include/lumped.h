@@ -21,7 +21,7 @@
  *   lm_destroy
  *
  * Frames and units: SI, global frame with z up and the still-water level at
- * z = 0, the seabed at z = -depth.
+ * z = 0, the seabed the plane z = -depth + sx x + sy y (flat by default).
  *
  * Every function returns an lm_status; on error the message is kept in the
  * system (lm_last_error). Nothing here calls exit() or abort().
@@ -58,6 +58,9 @@ typedef struct {
     double seabed_stiffness; /* Pa/m, per contact area (MoorDyn's kbot) */
     double seabed_damping;   /* Pa s/m (MoorDyn's cbot) */
     double current[3];       /* m/s, uniform */
+    double seabed_slope[2];  /* dz/dx, dz/dy of the seabed plane through (0, 0, -depth) */
+    double friction[2];      /* Coulomb coefficients on the seabed: across and along the line */
+    double slip_velocity;    /* m/s, friction reaches tanh(1) of its Coulomb value at this speed */
 } lm_environment;
 
 typedef struct {
@@ -111,8 +114,8 @@ int lm_winch_state(const lm_system* system, int winch, double* tension, double* 
 int lm_set_scheme(lm_system* system, int scheme, double parameter, double tolerance);
 
 /* Positions and velocities of the coupled points (3 each, in point order) at the end of the next
- * step; the step moves them on the cubic Hermite path from the committed ones. Before the first
- * statics or step they are also the committed ones; statics holds them where they were last set. */
+ * step; the step moves them on the cubic Hermite path from the committed ones. The first call also
+ * places the committed ones (the start); statics holds them where they were last set. */
 int lm_set_coupled(lm_system* system, const double* positions, const double* velocities);
 int lm_coupled_count(const lm_system* system);
 

@@ -24,7 +24,8 @@ void System::set_coupled(const double* positions, const double* velocities) {
         if (!p.allFinite() || !v.allFinite()) throw std::invalid_argument("non-finite coupled point kinematics");
         coupled_x1_[c] = p, coupled_v1_[c] = v;
     }
-    if (fresh_) place_committed();  // nothing solved yet: this is where the system starts
+    if (fresh_) place_committed();  // the first placement: this is where the system starts
+    fresh_ = false;
 }
 
 void System::place_committed() {
@@ -168,7 +169,7 @@ void System::implicit_step(double h) {
     double norm = residual();
     iterations_ = 0;
     for (;;) {
-        factorize(trial_loads_, 1 - am, (1 - af) * g * h, (1 - af) * b * h * h);
+        factorize(trial_loads_, 1 - am, (1 - af) * g * h, (1 - af) * b * h * h, true);
         delta_ = solver_.solve(rhs_);
         const double correction = b * h * h * largest(delta_);
         if (correction <= tolerance_) break;  // the evaluated state is the step's end
@@ -317,7 +318,7 @@ void System::energy(double& kinetic, double& potential) const {
             const double share = (k == 0 || k == s.segments) ? 0.5 * line.l0 : line.l0;
             const Vec3& p = xt_[line.node(k)];
             potential += wet * share * p.z();
-            const double below = -env_.depth - p.z(), soft = line.contact_softening;
+            const double below = (seabed_height(p) - p.z()) * normal_.z(), soft = line.contact_softening;
             if (soft > 0 || below > 0) {  // the integral of the smoothed contact force over the depth
                 const double root = std::sqrt(below * below + soft * soft);
                 const double integral = soft > 0 ? 0.25 * (below * below + below * root + soft * soft * std::log((below + root) / soft)) : 0.5 * below * below;

@@ -33,6 +33,7 @@ void Loads::resize(std::size_t nodes, std::size_t segments) {
     damping.assign(nodes, Mat3::Zero());
     segment_stiffness.assign(segments, Mat3::Zero());
     segment_damping.assign(segments, Mat3::Zero());
+    segment_slack_stiffness.assign(segments, Mat3::Zero());
     tension.assign(segments, 0.0);
 }
 
@@ -63,6 +64,10 @@ System::System(const lm_environment& env, const lm_point* points, int point_coun
     if (!(env.gravity >= 0) || !(env.water_density > 0) || !(env.depth > 0) || !(env.seabed_stiffness >= 0) ||
         !(env.seabed_damping >= 0))
         throw std::invalid_argument("environment: gravity >= 0, density > 0, depth > 0, seabed terms >= 0 expected");
+    if (!std::isfinite(env.seabed_slope[0]) || !std::isfinite(env.seabed_slope[1]) || !(env.friction[0] >= 0) ||
+        !(env.friction[1] >= 0) || !(env.slip_velocity > 0 || (env.friction[0] == 0 && env.friction[1] == 0)))
+        throw std::invalid_argument("environment: finite slopes, friction >= 0 and a slip velocity > 0 expected");
+    normal_ = Vec3(-env.seabed_slope[0], -env.seabed_slope[1], 1.0).normalized();
     for (int i = 0; i < point_count; ++i) {
         const lm_point& p = points[i];
         if (p.kind < LM_POINT_FIXED || p.kind > LM_POINT_FREE)
@@ -187,7 +192,7 @@ void System::initial_shape() {
         const int n = line.spec.segments;
         Vec3 a = x_[line.spec.point_a], b = x_[line.spec.point_b];
         const double length = line.spec.length;
-        const bool a_low = a.z() <= -env_.depth + 1e-3, b_low = b.z() <= -env_.depth + 1e-3;
+        const bool a_low = a.z() <= seabed_height(a) + 1e-3, b_low = b.z() <= seabed_height(b) + 1e-3;
         const bool reversed = b_low && !a_low;
         if (reversed) std::swap(a, b);
         const Vec3 d = b - a;
@@ -208,7 +213,7 @@ void System::initial_shape() {
                 p = a + d * f;
                 p.z() -= 4.0 * sag * f * (1 - f);
             }
-            p.z() = std::max(p.z(), -env_.depth);
+            p.z() = std::max(p.z(), seabed_height(p));
             x_[line.node(reversed ? n - k : k)] = p;
         }
     }
@@ -243,6 +248,7 @@ void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Lo
             const Mat3 tt = t * t.transpose();
             out.segment_stiffness[j] =
                 l > line.l0 ? Mat3(s.ea / line.l0 * tt + elastic / l * (Mat3::Identity() - tt)) : Mat3::Zero();
+            out.segment_slack_stiffness[j] = l > line.l0 ? Mat3::Zero() : Mat3(s.ea / line.l0 * tt);
             out.segment_damping[j] = line.damping / line.l0 * tt;
         }
         // nodes: mass, added mass, weight and buoyancy, drag, seabed
@@ -265,20 +271,8 @@ void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Lo
                               rho * line.area * share * (s.ca * (Mat3::Identity() - qq) + s.ca_axial * qq);
             Vec3 force(0, 0, -wet_weight * share);
             add_drag(current - v[n], q, transverse * share, axial * share, force, out.damping[n]);
-            // seabed: a spring-damper per contact area, its onset smoothed over `soft` (a fraction of
-            // the line's resting penetration) so that touch-downs do not stall Newton's iterations
-            const double below = -env_.depth - x[n].z();
-            const double soft = line.contact_softening;
-            if (soft > 0 || below > 0) {
-                const double area = s.diameter * share;
-                const double root = std::sqrt(below * below + soft * soft);
-                const double depth = 0.5 * (below + root), slope = 0.5 * (1 + below / root);
-                const double curvature = 0.5 * soft * soft / (root * root * root);  // d slope / d below
-                force.z() += (env_.seabed_stiffness * depth - env_.seabed_damping * slope * v[n].z()) * area;
-                out.stiffness[n](2, 2) +=
-                    (env_.seabed_stiffness * slope - env_.seabed_damping * curvature * v[n].z()) * area;
-                out.damping[n](2, 2) += env_.seabed_damping * slope * area;
-            }
+            add_seabed(x[n], v[n], q, s.diameter * share, line.contact_softening, force, out.stiffness[n],
+                       out.damping[n]);
             out.mass[n] += mass;
             out.force[n] += force;
             if (k == 0 || k == nseg) {  // what this line alone does to its end point
@@ -336,6 +330,55 @@ void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Lo
         for (std::size_t k = 0; k < m; ++k) out.force[winch.path[k]] -= tension * gradient[k];
         for (Mat3& g : out.winch_geometric[w]) g *= tension;
     }
+}
+
+double System::seabed_height(const Vec3& p) const {
+    return -env_.depth + env_.seabed_slope[0] * p.x() + env_.seabed_slope[1] * p.y();
+}
+
+// The seabed under a node of contact area d l: a spring-damper along the plane's normal (kbot, cbot per
+// area), its onset smoothed over `soft` (a fraction of the line's resting penetration) so that
+// touch-downs do not stall Newton's iterations, and Coulomb friction in the plane, across and along
+// the line's tangent q, regularised as mu N tanh(|v| / v_slip) (a smooth stick-slip).
+void System::add_seabed(const Vec3& x, const Vec3& v, const Vec3& q, double area, double soft, Vec3& force,
+                        Mat3& stiffness, Mat3& damping) const {
+    const double below = (seabed_height(x) - x.z()) * normal_.z();  // distance under the plane
+    if (!(soft > 0 || below > 0)) return;
+    const double root = std::sqrt(below * below + soft * soft);
+    const double depth = 0.5 * (below + root), slope = 0.5 * (1 + below / root);
+    const double curvature = 0.5 * soft * soft / (root * root * root);  // d slope / d below
+    const double vn = v.dot(normal_);
+    const Mat3 nn = normal_ * normal_.transpose();
+    const double normal_force = env_.seabed_stiffness * depth * area;
+    force += (normal_force - env_.seabed_damping * slope * vn * area) * normal_;
+    stiffness += (env_.seabed_stiffness * slope - env_.seabed_damping * curvature * vn) * area * nn;
+    damping += env_.seabed_damping * slope * area * nn;
+    if (env_.friction[0] <= 0 && env_.friction[1] <= 0) return;
+    const Vec3 in_plane = v - vn * normal_;
+    const Vec3 tangent = q - q.dot(normal_) * normal_;  // the line's direction in the plane
+    const Vec3 along_dir = tangent.norm() > 1e-9 ? Vec3(tangent.normalized()) : Vec3::Zero();
+    const double along = in_plane.dot(along_dir);
+    const Vec3 across = in_plane - along * along_dir;
+    const double vs = env_.slip_velocity;
+    // f = -mu N tanh(|u| / vs) u / |u| for u the in-plane velocity across (2-D) or along (1-D) the line;
+    // df/du = -mu N [sech^2 / vs on u's direction, tanh(|u| / vs) / |u| across it, inside its space]
+    const auto coulomb = [&](double mu, const Vec3& u, const Mat3& space) {
+        if (mu <= 0) return;
+        const double speed = u.norm(), ratio = speed / vs;
+        const double scale = mu * normal_force;
+        const double sech2 = 1.0 / (std::cosh(std::min(ratio, 30.0)) * std::cosh(std::min(ratio, 30.0)));
+        if (speed < 1e-12 * vs) {
+            damping += scale / vs * space;
+            return;
+        }
+        const Vec3 e = u / speed;
+        force -= scale * std::tanh(ratio) * e;
+        const Mat3 ee = e * e.transpose();
+        damping += scale * (sech2 / vs * ee + std::tanh(ratio) / speed * (space - ee));
+    };
+    const Mat3 plane = Mat3::Identity() - nn, along_space = along_dir * along_dir.transpose();
+    coulomb(env_.friction[0], across, plane - along_space);
+    coulomb(env_.friction[1], along * along_dir, along_space);
 }
 
 void System::build_pattern() {
@@ -411,7 +454,8 @@ Mat3 System::winch_block(const Loads& loads, std::size_t w, std::size_t a, std::
     return block;
 }
 
-void System::factorize(const Loads& loads, double mass_weight, double damping_weight, double stiffness_weight) {
+void System::factorize(const Loads& loads, double mass_weight, double damping_weight, double stiffness_weight,
+                       bool taut) {
     std::fill(jacobian_.valuePtr(), jacobian_.valuePtr() + jacobian_.nonZeros(), 0.0);
     for (int u = 0; u < unknown_count(); ++u) {
         const int n = unknown_nodes_[u];
@@ -421,7 +465,8 @@ void System::factorize(const Loads& loads, double mass_weight, double damping_we
             for (int j = 0; j < 3; ++j) *diagonal_entries_[u][3 * i + j] += block(i, j);
     }
     for (std::size_t s = 0; s < segments_.size(); ++s) {
-        const Mat3 block = damping_weight * loads.segment_damping[s] + stiffness_weight * loads.segment_stiffness[s];
+        Mat3 block = damping_weight * loads.segment_damping[s] + stiffness_weight * loads.segment_stiffness[s];
+        if (taut) block += stiffness_weight * loads.segment_slack_stiffness[s];
         const int ua = unknown_[segments_[s].first], ub = unknown_[segments_[s].second];
         for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j) {

@@ -42,6 +42,7 @@ struct Loads {
     std::vector<Mat3> stiffness;  // per node: seabed (segments apart)
     std::vector<Mat3> damping;    // per node: drag, seabed
     std::vector<Mat3> segment_stiffness, segment_damping;
+    std::vector<Mat3> segment_slack_stiffness;  // EA / l0 t t^T of a slack segment (its taut branch)
     std::vector<double> tension;  // per segment, elastic + internal damping
     std::vector<Vec3> end_force;  // per line end (2 l: end A, 2 l + 1: end B): the line's load on its point
     std::vector<Mat3> end_mass;   // the line's mass lumped at that end
@@ -89,7 +90,10 @@ private:
     void evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Loads& out) const;
     void build_pattern();
     // J = mass_weight M + damping_weight C + stiffness_weight K over the unknowns, factorized
-    void factorize(const Loads& loads, double mass_weight, double damping_weight, double stiffness_weight);
+    // taut: slack segments count with their taut stiffness, which a time step's Newton iterations need
+    // (a chain at rest on the seabed sits at the slack-taut kink)
+    void factorize(const Loads& loads, double mass_weight, double damping_weight, double stiffness_weight,
+                   bool taut = false);
     Mat3 winch_block(const Loads& loads, std::size_t winch, std::size_t a, std::size_t b, double damping_weight,
                      double stiffness_weight) const;
     void implicit_step(double h);
@@ -98,8 +102,12 @@ private:
     void place_coupled(double fraction, double h, std::vector<Vec3>& x, std::vector<Vec3>& v) const;
     void place_committed();
     void initial_shape();
+    double seabed_height(const Vec3& p) const;
+    void add_seabed(const Vec3& x, const Vec3& v, const Vec3& q, double area, double soft, Vec3& force,
+                    Mat3& stiffness, Mat3& damping) const;
 
     lm_environment env_;
+    Vec3 normal_;  // of the seabed plane, upwards
     std::vector<lm_point> points_;
     std::vector<Line> lines_;
     std::vector<std::pair<int, int>> segments_;  // node pairs
@@ -119,7 +127,7 @@ private:
     std::vector<Vec3> inertia_n_, force_n_;  // M a and F at the committed state (generalized-alpha)
     Loads loads_, trial_loads_;
     bool started_ = false;  // the committed accelerations and loads are known
-    bool fresh_ = true;     // neither statics nor a step yet: set_coupled also moves the committed state
+    bool fresh_ = true;     // the first set_coupled also places the committed state
     bool trial_ = false;  // a step's result waits in xt_, vt_, at_, trial_loads_
 
     int scheme_ = LM_IMPLICIT;
