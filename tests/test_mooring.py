@@ -3,6 +3,7 @@ MoorPy (statics, stiffness), MoorDyn (dynamics) and OpenFAST (platform decays wi
 
 import csv
 import gzip
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -527,3 +528,41 @@ def test_seabed_friction_on_a_dragged_chain():
     pull = np.linalg.norm(system.coupled_forces()[0])
     assert abs(pull / (mu_along * WET * length) - 1) < 0.015
     assert abs(system.point_state(1)[1][0] - speed) < 1e-3  # the whole chain slides with the tug
+
+
+# --- nonlinear axial stiffness ---------------------------------------------------------------------
+
+
+def test_tension_strain_table():
+    """A taut single-segment line stretched to 1.5 % between table points (1 %: 10 MN, 2 %: 30 MN)
+    pulls with the table's 20 MN; a linear table gives the same catenary as the constant EA."""
+    strain, tension = (0.0, 0.01, 0.02), (0.0, 1.0e7, 3.0e7)
+    points = [PointSpec(FIXED, (0.0, 0.0, -100.0)), PointSpec(COUPLED, (101.5, 0.0, -100.0))]
+    line = LineSpec(0, 1, 1, 100.0, D, 1e-6, 1.5e9, 0.0, 0.0, 0.0, 0.0, 0.0, strain, tension)
+    system = LumpedSystem(Environment(G, RHO, 1000.0), points, [line])
+    system.statics(1e-6)
+    assert abs(system.line_tensions(0)[0] / 2.0e7 - 1) < 1e-9
+    catenary = [PointSpec(FIXED, (0.0, 0.0, -200.0)), PointSpec(COUPLED, (800.0, 0.0, -14.0))]
+    results = []
+    for table in (((), ()), ((0.0, 0.1), (0.0, 1e8))):  # EA 1e9 either way
+        line = LineSpec(0, 1, 50, 850.0, D, MASS, 1e9, 0.0, 1.0, 1.0, 0.1, 0.1, *table)
+        system = LumpedSystem(Environment(G, RHO, 200.0), catenary, [line])
+        system.statics(1e-9 * WET * 850.0)
+        results.append(np.linalg.norm(system.line_end_forces(0)[1]))
+    assert abs(results[1] / results[0] - 1) < 1e-9
+
+
+def test_moordyn_line_type_with_a_tension_strain_file(tmp_path):
+    """EA given as a file name in the line types: the reader takes the table (skipping its header) and
+    MoorDyn's convention for EA (the last point's secant); a bad row names its file and line."""
+    (tmp_path / "poly.txt").write_text("strain  tension\n(-)  (N)\n0.0 0\n0.01 1.0e7\n0.05 9.0e7\n")
+    Path(edited(tmp_path, "main  0.333  685.00  3.27E+09", "main  0.333  685.00  poly.txt")).rename(
+        tmp_path / "poly.dat"
+    )
+    line_type = read_moordyn(tmp_path / "poly.dat").line_types["main"]
+    assert line_type.table == ((0.0, 0.01, 0.05), (0.0, 1.0e7, 9.0e7))
+    assert abs(line_type.ea - 9.0e7 / 0.05) < 1e-3
+    (tmp_path / "poly.txt").write_text("0.0 0\n0.02 1.0e7\n0.01 2.0e7\n")
+    with pytest.raises(DeckError) as error:
+        read_moordyn(tmp_path / "poly.dat")
+    assert "poly.txt:3" in str(error.value) and "increasing strains" in str(error.value)

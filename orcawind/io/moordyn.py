@@ -93,6 +93,7 @@ class LineType:
     cd_axial: float
     ca_axial: float
     ei: float = 0.0
+    table: tuple[tuple[float, ...], tuple[float, ...]] | None = None  # (strain, tension) when EA names a file
 
 
 @dataclass
@@ -184,6 +185,33 @@ def _number(path: Path, row: dict, key: str, what: str, integer: bool = False) -
     return value
 
 
+def read_tension_strain(path: Path, where: str) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """A line type's tension-strain table: rows of strain (-) and tension (N); lines that are not two
+    numbers (headers) are skipped. Strains >= 0 and increasing, tensions >= 0, two rows at least."""
+    try:
+        lines = path.read_text(errors="replace").splitlines()
+    except OSError as exc:
+        raise DeckError(str(path), f"cannot read the tension-strain table named at {where}: {exc.strerror}") from None
+    strain, tension = [], []
+    for number, text in enumerate(lines, 1):
+        tokens = text.replace(",", " ").split()
+        if len(tokens) < 2:
+            continue
+        try:
+            e, t = float(tokens[0]), float(tokens[1])
+        except ValueError:
+            continue
+        if e < 0 or t < 0 or (strain and e <= strain[-1]):
+            raise DeckError(
+                str(path), f"expected increasing strains >= 0 and tensions >= 0, got '{text.strip()}'", number
+            )
+        strain.append(e)
+        tension.append(t)
+    if len(strain) < 2:
+        raise DeckError(str(path), "a tension-strain table needs at least two rows of strain and tension")
+    return tuple(strain), tuple(tension)
+
+
 def read_moordyn(path: str | Path) -> MoorDynFile:
     path = Path(path)
     try:
@@ -212,16 +240,14 @@ def read_moordyn(path: str | Path) -> MoorDynFile:
             raise DeckError(str(path), f"no {key.replace('_', ' ').upper()} section")
     for row in _table(path, groups["line_types"], LINE_TYPE_COLUMNS, "line types"):
         what = f"line type {row.get('name', '?')}"
+        table = None
         if "ea" in row and not re.match(r"^[-+0-9.]", row["ea"]):
-            raise DeckError(
-                str(path), f"{what}: EA from a tension-strain file ({row['ea']}) is not supported yet", row["_line"]
-            )
-        values = {
-            k: _number(path, row, k, what)
-            for k in ("diameter", "mass_per_length", "ea", "damping", "cd", "ca", "cd_axial", "ca_axial")
-        }
+            table = read_tension_strain(path.parent / row["ea"], f"{path}:{row['_line']}")
+            row["ea"] = repr(table[1][-1] / table[0][-1]) if table[0][-1] > 0 else "1"  # MoorDyn: the last secant
+        keys = ("diameter", "mass_per_length", "ea", "damping", "cd", "ca", "cd_axial", "ca_axial")
+        values = {k: _number(path, row, k, what) for k in keys}
         values["ei"] = _number(path, row, "ei", what) if "ei" in row else 0.0
-        out.line_types[row["name"]] = LineType(row["name"], **values)
+        out.line_types[row["name"]] = LineType(row["name"], **values, table=table)
     for row in _table(path, groups["points"], POINT_COLUMNS, "points"):
         what = f"point {row.get('id', '?')}"
         number = int(_number(path, row, "id", what, integer=True))

@@ -157,6 +157,7 @@ class Lumped:
                 LineSpec(
                     ids.index(line.point_a), ids.index(line.point_b), line.segments, line.length, t.diameter,
                     t.mass_per_length, t.ea, t.damping, t.cd, t.ca, t.cd_axial, t.ca_axial,
+                    *(t.table or ((), ())),
                 )
             )  # fmt: skip
         env = Environment(

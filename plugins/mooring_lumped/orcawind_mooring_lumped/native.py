@@ -76,6 +76,8 @@ class LineSpec:
     ca: float
     cd_axial: float
     ca_axial: float
+    strain: tuple[float, ...] = ()  # an optional tension-strain table
+    tension: tuple[float, ...] = ()
 
 
 class LumpedSystem:
@@ -94,9 +96,14 @@ class LumpedSystem:
             c.kind, c.position = p.kind, list(p.position)
             c.mass, c.volume, c.drag_area, c.added_mass = p.mass, p.volume, p.drag_area, p.added_mass
         clines = ffi.new("lm_line[]", len(lines))
+        tables = []  # alive until lm_create has copied them
         for c, line in zip(clines, lines):
             for name in LineSpec.__dataclass_fields__:
-                setattr(c, name, getattr(line, name))
+                if name not in ("strain", "tension"):
+                    setattr(c, name, getattr(line, name))
+            if len(line.strain):
+                tables += [ffi.new("double[]", list(line.strain)), ffi.new("double[]", list(line.tension))]
+                c.strain, c.tension, c.table_points = tables[-2], tables[-1], len(line.strain)
         error = ffi.new("char[]", 512)
         handle = lib.lm_create(env, cpoints, len(points), clines, len(lines), error, 512)
         if handle == ffi.NULL:

@@ -78,10 +78,13 @@ typedef struct {
     double length;          /* m, unstretched */
     double diameter;        /* m, volume-equivalent */
     double mass_per_length; /* kg/m, in air */
-    double ea;              /* N, axial stiffness */
+    double ea;              /* N, axial stiffness (with a table: the secant of its last point) */
     double damping;         /* BA in N s; negative: a damping ratio -BA of the segment's critical damping */
     double cd, ca;          /* transverse drag and added-mass coefficients */
     double cd_axial, ca_axial;
+    const double* strain;  /* optional tension-strain table (copied): strain >= 0, increasing, */
+    const double* tension; /* tension in N; linear between points and beyond the last; NULL: EA */
+    int table_points;      /* 0 for a constant EA, else >= 2 */
 } lm_line;
 
 typedef enum {

@@ -328,7 +328,20 @@ void System::energy(double& kinetic, double& potential) const {
         for (int k = 0; k < s.segments; ++k) {
             const auto [na, nb] = segments_[line.first_segment + k];
             const double stretch = (xt_[nb] - xt_[na]).norm() - line.l0;
-            if (stretch > 0) potential += 0.5 * s.ea / line.l0 * stretch * stretch;
+            if (stretch > 0 && line.strain.empty()) potential += 0.5 * s.ea / line.l0 * stretch * stretch;
+            if (stretch > 0 && !line.strain.empty()) {  // the table's tension integrated over the strain
+                const double e = stretch / line.l0;
+                double work = 0, previous = 0;
+                for (std::size_t k = 1; k < line.strain.size() && previous < e; ++k) {
+                    const double upto = (k + 1 == line.strain.size()) ? e : std::min(e, line.strain[k]);
+                    if (upto > previous) {
+                        const double mid = 0.5 * (previous + upto);
+                        work += line.elastic(mid).first * (upto - previous);  // linear pieces: midpoint is exact
+                    }
+                    previous = upto;
+                }
+                potential += work * line.l0;
+            }
         }
     }
     for (int p = 0; p < point_count(); ++p)

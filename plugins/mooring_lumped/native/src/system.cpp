@@ -90,8 +90,19 @@ System::System(const lm_environment& env, const lm_point* points, int point_coun
             throw bad("length, diameter, mass per length and EA must be > 0");
         if (!std::isfinite(s.damping) || !(s.cd >= 0) || !(s.ca >= 0) || !(s.cd_axial >= 0) || !(s.ca_axial >= 0))
             throw bad("damping must be finite and the hydrodynamic coefficients >= 0");
+        if (s.table_points != 0 && (s.table_points < 2 || !s.strain || !s.tension))
+            throw bad("a tension-strain table needs at least two points");
+        for (int k = 0; k < s.table_points; ++k) {
+            if (!(s.strain[k] >= 0) || !(s.tension[k] >= 0) || !std::isfinite(s.strain[k]) || !std::isfinite(s.tension[k]))
+                throw bad("tension-strain table: strain and tension must be finite and >= 0");
+            if (k > 0 && !(s.strain[k] > s.strain[k - 1]))
+                throw bad("tension-strain table: strains must increase");
+        }
         Line line{s,           static_cast<int>(x_.size()), static_cast<int>(segments_.size()),
-                  0.25 * kPi * s.diameter * s.diameter, s.length / s.segments, s.damping, 0.0};
+                  0.25 * kPi * s.diameter * s.diameter, s.length / s.segments, s.damping, 0.0, {}, {}};
+        line.strain.assign(s.strain, s.strain + s.table_points);
+        line.tension.assign(s.tension, s.tension + s.table_points);
+        line.spec.strain = line.spec.tension = nullptr;  // the caller's arrays are not kept
         // A negative BA is a damping ratio zeta: BA = zeta l0 sqrt(EA w), MoorDyn's convention (its
         // "critical" damping of a segment, without the factor 2).
         if (s.damping < 0) line.damping = -s.damping * line.l0 * std::sqrt(s.ea * s.mass_per_length);
@@ -240,15 +251,15 @@ void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Lo
             const double l = d.norm();
             const Vec3 t = l > 0 ? Vec3(d / l) : Vec3(0, 0, 1);
             const double strain_rate = t.dot(v[nb] - v[na]) / line.l0;
-            const double elastic = l > line.l0 ? s.ea * (l - line.l0) / line.l0 : 0.0;
+            const auto [elastic, modulus] = l > line.l0 ? line.elastic((l - line.l0) / line.l0) : std::pair{0.0, 0.0};
             const double tension = elastic + line.damping * strain_rate;
             out.tension[j] = tension;
             out.force[na] += tension * t;
             out.force[nb] -= tension * t;
             const Mat3 tt = t * t.transpose();
             out.segment_stiffness[j] =
-                l > line.l0 ? Mat3(s.ea / line.l0 * tt + elastic / l * (Mat3::Identity() - tt)) : Mat3::Zero();
-            out.segment_slack_stiffness[j] = l > line.l0 ? Mat3::Zero() : Mat3(s.ea / line.l0 * tt);
+                l > line.l0 ? Mat3(modulus / line.l0 * tt + elastic / l * (Mat3::Identity() - tt)) : Mat3::Zero();
+            out.segment_slack_stiffness[j] = l > line.l0 ? Mat3::Zero() : Mat3(line.elastic(0.0).second / line.l0 * tt);
             out.segment_damping[j] = line.damping / line.l0 * tt;
         }
         // nodes: mass, added mass, weight and buoyancy, drag, seabed

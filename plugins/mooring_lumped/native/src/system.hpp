@@ -6,6 +6,7 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lumped.h"
@@ -23,6 +24,16 @@ struct Line {
     double l0;          // unstretched segment length
     double damping;     // BA in N s, a ratio already converted
     double contact_softening;  // m, half the resting penetration into the seabed
+    std::vector<double> strain, tension;  // a tension-strain table, or empty for a constant EA
+
+    // tension and dT/d(strain) at a strain > 0
+    std::pair<double, double> elastic(double e) const {
+        if (strain.empty()) return {spec.ea * e, spec.ea};
+        std::size_t k = 1;
+        while (k + 1 < strain.size() && strain[k] < e) ++k;
+        const double slope = (tension[k] - tension[k - 1]) / (strain[k] - strain[k - 1]);
+        return {std::max(0.0, tension[k - 1] + slope * (e - strain[k - 1])), slope};
+    }
 
     int node(int k) const {
         return k == 0 ? spec.point_a : (k == spec.segments ? spec.point_b : first_inner + k - 1);
