@@ -32,6 +32,7 @@ def cmd_run(args) -> int:
     if not args.quiet:
         for note in sim.notes:
             print(note)
+    shown = len(sim.notes)
     bar = None if args.quiet else Progress(case.tmax, case.path.name)
     try:
         results = sim.run(out, bar.update if bar else None)
@@ -39,6 +40,8 @@ def cmd_run(args) -> int:
         if bar:
             bar.close()
     if not args.quiet:
+        for note in sim.notes[shown:]:  # what the backends found on starting (e.g. statics)
+            print(note)
         print(f"wrote {out} ({len(results['Time'])} samples, {case.tmax:g} s)")
         shown = {k: v for k, v in results.channels.items() if k != "Time"}
         print(format_table(statistics(shown), results.units))

@@ -566,3 +566,60 @@ def test_moordyn_line_type_with_a_tension_strain_file(tmp_path):
     with pytest.raises(DeckError) as error:
         read_moordyn(tmp_path / "poly.dat")
     assert "poly.txt:3" in str(error.value) and "increasing strains" in str(error.value)
+
+
+def test_wave_kinematics_on_a_held_point():
+    """A point held 20 m deep in a regular wave (T 10 s, H 2 m, 100 m of water, travelling at 30 deg):
+    the force on its holder is Morison's, rho V (1 + Ca) times the Airy acceleration (finite depth),
+    plus drag 1/2 rho CdA |u| u on the Airy velocity, against the closed forms to 1e-9."""
+    depth, z, period, amplitude, phase, heading = 100.0, -20.0, 10.0, 1.0, 0.3, np.radians(30.0)
+    volume, ca, cda = 2.0, 0.8, 1.5
+    omega = 2 * np.pi / period
+    k = omega**2 / G
+    for _ in range(100):
+        k = omega**2 / (G * np.tanh(k * depth))
+    position = np.array([12.0, -5.0, z])
+    points = [PointSpec(COUPLED, tuple(position), mass=volume * RHO, volume=volume, drag_area=cda, added_mass=ca)]
+    system = LumpedSystem(Environment(G, RHO, depth), points, [])
+    system.set_waves(np.array([omega]), np.array([amplitude]), np.array([phase]), heading)
+    system.set_coupled(position[None, :], np.zeros((1, 3)))
+    direction = np.array([np.cos(heading), np.sin(heading), 0.0])
+    ch, sh = (np.cosh(k * (z + depth)) / np.sinh(k * depth), np.sinh(k * (z + depth)) / np.sinh(k * depth))
+    h = 0.1
+    for n in range(1, 101):
+        system.set_coupled(position[None, :], np.zeros((1, 3)))
+        system.step(h, commit=True)
+        theta = omega * n * h - k * position @ direction + phase
+        velocity = amplitude * omega * (ch * np.cos(theta) * direction + [0, 0, sh * np.sin(theta)])
+        acceleration = amplitude * omega**2 * (-ch * np.sin(theta) * direction + [0, 0, sh * np.cos(theta)])
+        expected = RHO * volume * (1 + ca) * acceleration + 0.5 * RHO * cda * np.linalg.norm(velocity) * velocity
+        assert np.abs(system.coupled_forces()[0] - expected).max() < 1e-9 * np.abs(expected).max()
+
+
+def test_waves_on_the_lines_from_a_case_file(tmp_path):
+    """`wave_kinematics = true` puts the case's waves on the lines: under a regular wave, with the
+    platform held still, the fairlead tensions oscillate at the wave period (and not without it);
+    `node_channels` records the node positions."""
+    text = """
+[simulation]
+tmax = 100.0
+[environment.waves]
+kind = "regular"
+height = 6.0
+period = 8.0
+[[bodies]]
+name = "platform"
+[mooring]
+wave_kinematics = {waves}
+node_channels = true
+"""
+    calm = run_case(tmp_path, text.format(waves="false"))
+    waves = run_case(tmp_path, text.format(waves="true"))
+    late = waves["Time"] > 20
+    assert calm["FAIRTEN1"][late].std() < 100.0  # N: statics residue only
+    swing = waves["FAIRTEN1"][late] - waves["FAIRTEN1"][late].mean()
+    assert swing.std() > 1e3
+    spectrum = np.abs(np.fft.rfft(swing))
+    frequencies = np.fft.rfftfreq(len(swing), 0.2)
+    assert abs(frequencies[np.argmax(spectrum)] - 1 / 8.0) <= 1 / 80.0  # one bin of the 80 s record
+    assert abs(waves["LINE1N50PX"][0] - (-58.0)) < 1e-9 and "LINE3N0PZ" in waves.channels

@@ -95,6 +95,12 @@ OPTIONS = {
     "slip_velocity": Option(
         "number", 0.01, "speed over which seabed friction builds up (smooth stick-slip)", "m/s", positive=True
     ),
+    "wave_kinematics": Option(
+        "bool",
+        False,
+        "the case's waves act on the lines and points (Airy kinematics at every node: costs time with many components)",
+    ),
+    "node_channels": Option("bool", False, "record every line node's position (LINE<i>N<k>PX/PY/PZ), for viewers"),
     "winches": Option("tables", [], "winch wires over pulleys (`[[mooring.winches]]` tables)", schema=WINCH),
 }
 ANCHORED = ("fixed", "anchor")
@@ -196,7 +202,12 @@ class Lumped:
                 raise ctx.error(f"winches[{k}]", str(exc)) from None
             self.winches.append(index)
         self.free_points = [p.id for p in md.points.values() if p.attachment in ("free", "connect")]
+        if opts["wave_kinematics"] and len(case.waves.omega):
+            w = case.waves
+            self.system.set_waves(w.omega, w.amplitude, w.phase, w.direction)
+        self.node_channels = opts["node_channels"]
         self.statics = opts["statics"]
+        self._note = ctx.note
         self.ids = ids
         self.local = {p.id: np.array(p.position, float) for p in md.points.values() if p.id in self.bodies}
         self.coupled = [ids[i] for i in self.system.coupled]  # point ids in the system's order
@@ -254,7 +265,10 @@ class Lumped:
         x, v = self._kinematics(bodies)
         self.system.set_coupled(x, v)
         if self.statics:
-            self.residual = self.system.statics(1e-9 * self.weight, 1000)
+            residual = self.system.statics(1e-9 * self.weight, 1000)
+            self._note(
+                f"mooring statics in {self.system.iterations} iterations, largest residual force {residual:.3g} N"
+            )
         self._time = t0
         self._loads = self._body_loads(bodies)
 
@@ -345,6 +359,11 @@ class Lumped:
             position = self.system.point_state(self.ids.index(pid))[0]
             for axis, value in zip("XYZ", position.tolist()):
                 out[f"POINT{pid}P{axis}"] = value
+        if self.node_channels:
+            for i in range(len(self.file.lines)):
+                for k, node in enumerate(self.system.line_nodes(i).tolist()):
+                    for axis, value in zip("XYZ", node):
+                        out[f"LINE{i + 1}N{k}P{axis}"] = value
         return out
 
     def units(self) -> dict[str, str]:

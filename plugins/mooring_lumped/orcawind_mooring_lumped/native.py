@@ -142,6 +142,11 @@ class LumpedSystem:
         self._check(self._lib.lm_winch_state(self._handle, winch, *out), "winch state")
         return out[0][0], out[1][0], out[2][0]
 
+    def set_waves(self, omega: np.ndarray, amplitude: np.ndarray, phase: np.ndarray, direction: float) -> None:
+        """Airy waves on the lines and points (components as orcawind's WaveComponents)."""
+        arrays = [self._ffi.new("double[]", list(map(float, a))) for a in (omega, amplitude, phase)]
+        self._check(self._lib.lm_set_waves(self._handle, len(omega), *arrays, float(direction)), "waves")
+
     def set_scheme(self, scheme: int, parameter: float, tolerance: float) -> None:
         self._check(self._lib.lm_set_scheme(self._handle, scheme, parameter, tolerance), "scheme")
 

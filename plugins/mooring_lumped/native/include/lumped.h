@@ -112,6 +112,14 @@ int lm_add_winch(lm_system* system, const int* path, int count, int mode, double
 /* Tension (N), unstretched length and geometric length (m) of a winch wire at the last step's end. */
 int lm_winch_state(const lm_system* system, int winch, double* tension, double* unstretched, double* length);
 
+/* Airy waves acting on the lines and points (drag on the relative velocity, and the fluid's
+ * acceleration through Froude-Krylov and added mass), from `count` components: elevation at the
+ * origin Re sum a e^{i (omega t + phase)}, travelling towards `direction` (rad about z), in water
+ * of the system's depth. The kinematics are taken at the nodes' positions at the start of each step
+ * (and above the still-water level at z = 0). count = 0 removes them. */
+int lm_set_waves(lm_system* system, int count, const double* omega, const double* amplitude, const double* phase,
+                 double direction);
+
 /* Time integration: the scheme, generalized-alpha's spectral radius (implicit) or the largest
  * sub-step in s (explicit), and the implicit scheme's Newton position tolerance in m. */
 int lm_set_scheme(lm_system* system, int scheme, double parameter, double tolerance);

@@ -78,6 +78,11 @@ LM_EXPORT int lm_winch_state(const lm_system* system, int winch, double* tension
     });
 }
 
+LM_EXPORT int lm_set_waves(lm_system* system, int count, const double* omega, const double* amplitude,
+                           const double* phase, double direction) {
+    return guarded(system, [&](lumped::System& s) { s.set_waves(count, omega, amplitude, phase, direction); });
+}
+
 LM_EXPORT int lm_set_scheme(lm_system* system, int scheme, double parameter, double tolerance) {
     return guarded(system, [&](lumped::System& s) { s.set_scheme(scheme, parameter, tolerance); });
 }

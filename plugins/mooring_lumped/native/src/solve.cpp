@@ -54,6 +54,11 @@ double System::statics(double tolerance, int max_iterations) {
     // Pseudo-transient continuation (Kelley & Keyes 1998): Newton on F(x) = 0 with M / tau^2 added to
     // the tangent stiffness, tau growing as the residual falls, so that slack and grounded lines
     // (a singular K) still converge from the initial shape.
+    in_statics_ = true;
+    struct Leave {
+        bool& flag;
+        ~Leave() { flag = false; }
+    } leave{in_statics_};
     place_committed();  // statics holds the coupled points where they were last set, at rest
     std::fill(v_.begin(), v_.end(), Vec3::Zero());
     for (Vec3& v : coupled_v0_) v.setZero();

@@ -145,6 +145,56 @@ System::System(const lm_environment& env, const lm_point* points, int point_coun
     set_scheme(LM_IMPLICIT, 0.8, 1e-6);
 }
 
+void System::set_waves(int count, const double* omega, const double* amplitude, const double* phase,
+                       double direction) {
+    if (count < 0 || (count > 0 && (!omega || !amplitude || !phase)) || !std::isfinite(direction))
+        throw std::invalid_argument("waves: a count >= 0, its arrays and a finite direction expected");
+    waves_.clear();
+    for (int j = 0; j < count; ++j) {
+        if (!(omega[j] > 0) || !(amplitude[j] >= 0) || !std::isfinite(phase[j]))
+            throw std::invalid_argument("waves: component " + std::to_string(j + 1) + ": omega > 0, amplitude >= 0");
+        // the dispersion relation omega^2 = g k tanh(k d), by Newton from the deep-water k
+        const double g = env_.gravity, d = env_.depth, w2 = omega[j] * omega[j];
+        double k = w2 / g;
+        for (int it = 0; it < 50; ++it) {
+            const double t = std::tanh(k * d), f = g * k * t - w2;
+            const double df = g * t + g * k * d * (1 - t * t);
+            const double step = f / df;
+            k -= step;
+            if (std::abs(step) < 1e-14 * k) break;
+        }
+        waves_.push_back({omega[j], k, amplitude[j], phase[j]});
+    }
+    wave_direction_ = Vec3(std::cos(direction), std::sin(direction), 0.0);
+    flow_velocity_.assign(x_.size(), Vec3::Zero());
+    flow_acceleration_.assign(x_.size(), Vec3::Zero());
+    flow_time_ = -1e300;
+}
+
+// Airy kinematics at the nodes (linear theory, no stretching: above z = 0 the surface's values).
+void System::update_flow(const std::vector<Vec3>& x) const {
+    if (waves_.empty() || flow_time_ == evaluation_time_) return;
+    const double d = env_.depth, t = evaluation_time_;
+    for (std::size_t n = 0; n < x.size(); ++n) {
+        const double z = std::min(x[n].z(), 0.0), along = x[n].dot(wave_direction_);
+        double u = 0, w = 0, du = 0, dw = 0;
+        for (const Wave& wave : waves_) {
+            const double theta = wave.omega * t - wave.k * along + wave.phase;
+            const double c = std::cos(theta), s = std::sin(theta);
+            const double kd = std::min(wave.k * d, 350.0), kz = std::min(wave.k * (z + d), 350.0);
+            const double horizontal = std::cosh(kz) / std::sinh(kd), vertical = std::sinh(kz) / std::sinh(kd);
+            const double aw = wave.amplitude * wave.omega, aw2 = aw * wave.omega;
+            u += aw * horizontal * c;
+            w += aw * vertical * s;
+            du -= aw2 * horizontal * s;
+            dw += aw2 * vertical * c;
+        }
+        flow_velocity_[n] = u * wave_direction_ + Vec3(0, 0, w);
+        flow_acceleration_[n] = du * wave_direction_ + Vec3(0, 0, dw);
+    }
+    flow_time_ = t;
+}
+
 void System::set_scheme(int scheme, double parameter, double tolerance) {
     if (scheme != LM_IMPLICIT && scheme != LM_EXPLICIT) throw std::invalid_argument("scheme must be 0 or 1");
     if (!(tolerance > 0)) throw std::invalid_argument("the tolerance must be > 0");
@@ -234,6 +284,8 @@ void System::initial_shape() {
 void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Loads& out) const {
     const double rho = env_.water_density, g = env_.gravity;
     const Vec3 current(env_.current[0], env_.current[1], env_.current[2]);
+    const bool waves = !waves_.empty() && !in_statics_;  // statics is in still water
+    if (waves) update_flow(x_);  // waves at the step's start positions
     for (std::size_t n = 0; n < x.size(); ++n) {
         out.force[n].setZero();
         out.mass[n].setZero();
@@ -281,7 +333,13 @@ void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Lo
             const Mat3 mass = s.mass_per_length * share * Mat3::Identity() +
                               rho * line.area * share * (s.ca * (Mat3::Identity() - qq) + s.ca_axial * qq);
             Vec3 force(0, 0, -wet_weight * share);
-            add_drag(current - v[n], q, transverse * share, axial * share, force, out.damping[n]);
+            const Vec3 flow = waves ? Vec3(current + flow_velocity_[n]) : current;
+            add_drag(flow - v[n], q, transverse * share, axial * share, force, out.damping[n]);
+            if (waves) {  // Froude-Krylov and added mass of the accelerating water, across and along
+                const Vec3 a = flow_acceleration_[n];
+                const Vec3 along = a.dot(q) * q;
+                force += rho * line.area * share * ((1 + s.ca) * (a - along) + (1 + s.ca_axial) * along);
+            }
             add_seabed(x[n], v[n], q, s.diameter * share, line.contact_softening, force, out.stiffness[n],
                        out.damping[n]);
             out.mass[n] += mass;
@@ -300,7 +358,8 @@ void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Lo
         const lm_point& pt = points_[p];
         out.mass[p] += (pt.mass + rho * pt.added_mass * pt.volume) * Mat3::Identity();
         out.force[p].z() += (rho * pt.volume - pt.mass) * g;
-        const Vec3 relative = current - v[p];
+        const Vec3 relative = (waves ? Vec3(current + flow_velocity_[p]) : current) - v[p];
+        if (waves) out.force[p] += rho * pt.volume * (1 + pt.added_mass) * flow_acceleration_[p];
         const double drag = 0.5 * rho * pt.drag_area;
         out.force[p] += drag * relative.norm() * relative;
         out.damping[p] += drag * 2.0 * relative.norm() * Mat3::Identity();

@@ -79,6 +79,7 @@ public:
     int point_count() const { return static_cast<int>(points_.size()); }
 
     void set_scheme(int scheme, double parameter, double tolerance);
+    void set_waves(int count, const double* omega, const double* amplitude, const double* phase, double direction);
     int add_winch(const int* path, int count, int mode, double ea, double damping, double length, double value);
     void winch_state(int winch, double* tension, double* unstretched, double* length) const;
     void set_coupled(const double* positions, const double* velocities);
@@ -116,6 +117,17 @@ private:
     double seabed_height(const Vec3& p) const;
     void add_seabed(const Vec3& x, const Vec3& v, const Vec3& q, double area, double soft, Vec3& force,
                     Mat3& stiffness, Mat3& damping) const;
+
+    // waves: per component omega, wave number, amplitude, phase; the flow at each node, and when
+    struct Wave {
+        double omega, k, amplitude, phase;
+    };
+    std::vector<Wave> waves_;
+    Vec3 wave_direction_ = Vec3::UnitX();
+    mutable std::vector<Vec3> flow_velocity_, flow_acceleration_;
+    mutable double flow_time_ = -1e300;
+    bool in_statics_ = false;
+    void update_flow(const std::vector<Vec3>& x) const;
 
     lm_environment env_;
     Vec3 normal_;  // of the seabed plane, upwards
