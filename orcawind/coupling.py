@@ -110,7 +110,7 @@ class Simulation:
         out = {b.name: b.motion.state(t) for b in self.case.bodies if b.motion is not None}
         if self.system is not None:
             s = self.system
-            out.update({b.name: st for b, st in zip(self._free, s.states(s.q, s.qd, s.qdd, s.last_kinematics))})
+            out.update({b.name: st for b, st in zip(self._free, s.states(accelerations=True))})
         return out
 
     def _forces(self, t: float, free_states: list[BodyState]) -> list[np.ndarray]:

@@ -1,20 +1,22 @@
 """Time integration of the free rigid bodies: generalized-alpha (implicit) and RK4 (explicit reference).
 
 Each free body has six coordinates q = (x, y, z of its reference point, roll, pitch, yaw) with
-R = Rz(yaw) Ry(pitch) Rx(roll), and q' their rates; its angular velocity is w = E(q) q'_rot, so
-the Newton-Euler equations about the reference point, with no small-angle shortcut, read
-
-    M (T qdd + Tdot qd) + gyroscopic terms = F(t, q, qd)
-
-M holding the rigid-body mass about the reference point (and the hydrodynamic A_inf). Both
-integrators step this same system, so they can be compared."""
+R = Rz(yaw) Ry(pitch) Rx(roll), and the Newton-Euler equations about its reference point, with no
+small-angle shortcut and its A_inf on the mass side. Those equations, and the generalized-alpha
+step, are libhost's (`libhost/`); both integrators step the same equations, so they can be compared.
+The loads come back from Python through a callback at every trial state."""
 
 from __future__ import annotations
 
-import math
+import os
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cache
+from importlib.resources import files
+from pathlib import Path
 
+import cffi
 import numpy as np
 
 from .bodies import BodyState, MassProperties
@@ -24,35 +26,17 @@ from .errors import OrcawindError
 ForceFunction = Callable[[float, list[BodyState]], list[np.ndarray]]
 
 
-def skew(v: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+class ConvergenceError(OrcawindError):
+    """The implicit step did not converge."""
 
 
-def rate_matrices(q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """R = Rz Ry Rx, E with w = E (roll', pitch', yaw'), and dE/dt (the roll axis turns with the yaw
-    and pitch rates, the pitch axis with the yaw rate)."""
-    cr, sr = math.cos(q[3]), math.sin(q[3])
-    cp, sp = math.cos(q[4]), math.sin(q[4])
-    cy, sy = math.cos(q[5]), math.sin(q[5])
-    r = np.array(
-        [
-            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr],
-        ]
-    )
-    # columns: the roll axis (R's first column), the pitch axis after yaw, the yaw axis
-    e = np.array([[cy * cp, -sy, 0.0], [sy * cp, cy, 0.0], [-sp, 0.0, 1.0]])
-    # d(e_roll)/dt = (yaw' e_z + pitch' e_pitch) x e_roll, d(e_pitch)/dt = yaw' e_z x e_pitch
-    wy, wp = qd[5], qd[4]
-    edot = np.array(
-        [
-            [-wy * sy * cp - wp * cy * sp, -wy * cy, 0.0],
-            [wy * cy * cp - wp * sy * sp, -wy * sy, 0.0],
-            [-wp * cp, 0.0, 0.0],
-        ]
-    )
-    return r, e, edot
+@cache
+def _host() -> tuple[cffi.FFI, object]:
+    folder = Path(str(files("orcawind") / "_lib"))
+    block = re.search(r"/\* cffi-begin \*/(.*)/\* cffi-end \*/", (folder / "include" / "libhost.h").read_text(), re.S)
+    ffi = cffi.FFI()
+    ffi.cdef(block.group(1))
+    return ffi, ffi.dlopen(os.environ.get("ORCAWIND_LIBHOST") or str(folder / "libhost.so"))
 
 
 @dataclass
@@ -64,141 +48,101 @@ class FreeBody:
     mass: MassProperties  # body frame: cm and inertia relative to the reference point (the frame's origin)
     added_mass: np.ndarray  # 6x6, global, constant (A_inf)
 
-    def __post_init__(self):
-        m, c = self.mass.mass, self.mass.cm
-        self._inertia_body = self.mass.about(np.zeros(3))
-        self._spatial = np.block(  # rigid-body mass matrix about the reference point, body frame
-            [[m * np.eye(3), -m * skew(c)], [m * skew(c), self._inertia_body]]
-        )
-        self._first_moment = m * c
-        self._rotation6 = np.zeros((6, 6))
-
-    def state(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray | None = None, kin=None) -> BodyState:
-        r, e, edot = kin if kin is not None else rate_matrices(q, qd)
-        s = BodyState(self.origin + q[:3], r, qd[:3].copy(), e @ qd[3:], euler=q[3:])
-        if qdd is not None:
-            s.acceleration = qdd[:3].copy()
-            s.angular_acceleration = e @ qdd[3:] + edot @ qd[3:]
-        return s
-
-    def equations(self, q: np.ndarray, qd: np.ndarray, force: np.ndarray, kin=None) -> tuple[np.ndarray, np.ndarray]:
-        """(Mt, f) with Mt qdd = f: the generalized mass on the coordinates and the right-hand side."""
-        r, e, edot = kin if kin is not None else rate_matrices(q, qd)
-        rot = self._rotation6
-        rot[:3, :3] = rot[3:, 3:] = r
-        big = rot @ self._spatial @ rot.T + self.added_mass
-        rates = qd[3:]
-        wx, wy, wz = (e @ rates).tolist()
-        cx, cy, cz = (r @ self._first_moment).tolist()  # first moment of mass, global
-        ix, iy, iz = (r @ (self._inertia_body @ (r.T @ (e @ rates)))).tolist()  # inertia . w, global
-        ax, ay, az = wy * cz - wz * cy, wz * cx - wx * cz, wx * cy - wy * cx  # w x c
-        gyro = np.array(  # w x (w x c) and w x (I w)
-            [
-                wy * az - wz * ay,
-                wz * ax - wx * az,
-                wx * ay - wy * ax,
-                wy * iz - wz * iy,
-                wz * ix - wx * iz,
-                wx * iy - wy * ix,
-            ]
-        )
-        rotational = big[:, 3:]
-        mt = big.copy()
-        mt[:, 3:] = rotational @ e
-        return mt, force - gyro - rotational @ (edot @ rates)
-
-
-class ConvergenceError(OrcawindError):
-    """The implicit step did not converge."""
-
 
 class BodySystem:
-    """All free bodies stacked: q, qd, qdd of length 6 n."""
+    """All free bodies stacked (q, qd, qdd of length 6 n), their state in arrays libhost shares."""
 
     def __init__(self, bodies: list[FreeBody], q0: np.ndarray, qd0: np.ndarray):
+        ffi, lib = self._ffi, self._lib = _host()
+        n = len(bodies)
         self.bodies = bodies
-        self.q, self.qd = q0.astype(float).copy(), qd0.astype(float).copy()
-        self.qdd = np.zeros_like(self.q)
-        self.last_kinematics: list | None = None  # of (q, qd) as the integrator left them, if it knows them
+        self.q, self.qd, self.qdd = q0.astype(float).copy(), qd0.astype(float).copy(), np.zeros(6 * n)
+        self.position, self.rotation = np.zeros((n, 3)), np.zeros((n, 3, 3))
+        self.velocity, self.angular_velocity, self.angular_acceleration = (np.zeros((n, 3)) for _ in range(3))
+        self.forces = np.zeros((n, 6))
+        origin = np.concatenate([b.origin for b in bodies]).astype(float)
+        mass = np.array([b.mass.mass for b in bodies], float)
+        cm = np.concatenate([b.mass.cm for b in bodies]).astype(float)
+        inertia = np.concatenate([b.mass.about(np.zeros(3)).ravel() for b in bodies])
+        added = np.concatenate([np.asarray(b.added_mass, float).ravel() for b in bodies])
+        error = ffi.new("char[]", 256)
+        handle = lib.lh_create(n, *(self._pointer(a) for a in (origin, mass, cm, inertia, added)), error, 256)
+        if handle == ffi.NULL:
+            raise OrcawindError(f"free bodies: {ffi.string(error).decode()}")
+        self._handle = ffi.gc(handle, lib.lh_destroy)
+        arrays = (self.q, self.qd, self.qdd, self.position, self.rotation, self.velocity)
+        arrays += (self.angular_velocity, self.angular_acceleration, self.forces)
+        self.check(lib.lh_bind(self._handle, *(self._pointer(a) for a in arrays)))
+        self.check(lib.lh_place(self._handle))  # the states of (q0, qd0), before any loads
 
-    def kinematics(self, q, qd) -> list:
-        """R, E and dE/dt of every body, shared by `states` and `system` within an iteration."""
-        return [rate_matrices(q[6 * i : 6 * i + 6], qd[6 * i : 6 * i + 6]) for i in range(len(self.bodies))]
+    def _pointer(self, array: np.ndarray):
+        return self._ffi.cast("double*", self._ffi.from_buffer(array))
 
-    def states(self, q, qd, qdd=None, kin=None) -> list[BodyState]:
-        kin = kin or [None] * len(self.bodies)
-        return [
-            b.state(
-                q[6 * i : 6 * i + 6], qd[6 * i : 6 * i + 6], None if qdd is None else qdd[6 * i : 6 * i + 6], kin[i]
+    def check(self, status: int) -> None:
+        if status != 0:
+            message = self._ffi.string(self._lib.lh_last_error(self._handle)).decode()
+            raise (ConvergenceError if status == 2 else OrcawindError)(message)
+
+    def states(self, accelerations: bool = False) -> list[BodyState]:
+        """The bodies as libhost last placed them (a trial state, or the committed one)."""
+        out = []
+        for i in range(len(self.bodies)):
+            s = BodyState(
+                self.position[i].copy(),
+                self.rotation[i].copy(),
+                self.velocity[i].copy(),
+                self.angular_velocity[i].copy(),
+                euler=self.q[6 * i + 3 : 6 * i + 6].copy(),
             )
-            for i, b in enumerate(self.bodies)
-        ]
+            if accelerations:
+                s.acceleration = self.qdd[6 * i : 6 * i + 3].copy()
+                s.angular_acceleration = self.angular_acceleration[i].copy()
+            out.append(s)
+        return out
 
-    def system(self, q, qd, forces: list[np.ndarray], kin=None) -> tuple[np.ndarray, np.ndarray]:
-        kin = kin or [None] * len(self.bodies)
-        if len(self.bodies) == 1:
-            return self.bodies[0].equations(q, qd, forces[0], kin[0])
-        n = 6 * len(self.bodies)
-        mt, f = np.zeros((n, n)), np.zeros(n)
-        for i, (b, force) in enumerate(zip(self.bodies, forces)):
-            s = slice(6 * i, 6 * i + 6)
-            mt[s, s], f[s] = b.equations(q[s], qd[s], force, kin[i])
-        return mt, f
+    def callback(self, forces: ForceFunction):
+        """The loads as a libhost callback; an exception is kept and raised after the call."""
+        self.failure: BaseException | None = None
+
+        def call(_user, t: float) -> int:
+            try:
+                self.forces[:] = forces(t, self.states())
+                return 0
+            except BaseException as exc:  # noqa: BLE001 -- carried across the C frames
+                self.failure = exc
+                return 1
+
+        return self._ffi.callback("lh_forces_fn", call)
+
+    def call(self, function, *args) -> None:
+        status = function(self._handle, *args)
+        if self.failure is not None:
+            raise self.failure
+        self.check(status)
 
 
 class GeneralizedAlpha:
     """Chung & Hulbert (1993) with force averaging; spectral radius rho_inf in [0, 1] sets the
-    high-frequency dissipation (1: none, second order either way). Newton iterations with an
-    iteration matrix from the mass and the backends' stiffness and damping estimates."""
+    high-frequency dissipation (1: none, second order either way). Modified Newton with an iteration
+    matrix from the mass and the backends' stiffness and damping estimates; converged when the
+    correction is below `tolerance` times the acceleration (2-norms), the evaluated state then being
+    the step's end."""
 
     def __init__(self, rho_inf: float = 0.8, tolerance: float = 1e-4, max_iter: int = 20):
-        self.am = (2 * rho_inf - 1) / (rho_inf + 1)
-        self.af = rho_inf / (rho_inf + 1)
-        self.gamma = 0.5 - self.am + self.af
-        self.beta = 0.25 * (1 - self.am + self.af) ** 2
-        self.tolerance, self.max_iter = tolerance, max_iter
+        self.rho_inf, self.tolerance, self.max_iter = rho_inf, tolerance, max_iter
         self.iterations = 0
-        self._mt_f = None
 
     def start(self, system: BodySystem, t: float, forces: ForceFunction) -> None:
-        f0 = forces(t, system.states(system.q, system.qd))
-        mt, f = system.system(system.q, system.qd, f0)
-        system.qdd = np.linalg.solve(mt, f)
-        self._mt_f = (mt, f)
+        system.check(system._lib.lh_set_scheme(system._handle, self.rho_inf, self.tolerance, self.max_iter))
+        self._callback = system.callback(forces)
+        system.call(system._lib.lh_start, t, self._callback, system._ffi.NULL)
 
     def step(
         self, system: BodySystem, t: float, h: float, forces: ForceFunction, stiffness: np.ndarray, damping: np.ndarray
     ) -> None:
-        """Modified Newton on the step's end accelerations; converged when the last correction is below
-        `tolerance` times the acceleration's norm (the step's truncation error is far larger)."""
-        am, af, g, b = self.am, self.af, self.gamma, self.beta
-        q0, qd0, a0 = system.q, system.qd, system.qdd
-        mt0, f0 = self._mt_f
-        q_known = q0 + h * qd0 + (h * h * (0.5 - b)) * a0
-        qd_known = qd0 + (h * (1 - g)) * a0
-        history = am * (mt0 @ a0) - af * f0
-        inverse = np.linalg.inv((1 - am) * mt0 + (1 - af) * (b * h * h * stiffness + g * h * damping))
-        to_position, to_velocity, mass_weight, force_weight = h * h * b, h * g, 1 - am, 1 - af
-        limit = self.tolerance**2
-        a = a0.copy()
-        self.iterations = 0
-        while True:
-            self.iterations += 1
-            q, qd = q_known + to_position * a, qd_known + to_velocity * a
-            kin = system.kinematics(q, qd)  # trial states carry no accelerations: forces do not use them
-            mt, f = system.system(q, qd, forces(t + h, system.states(q, qd, None, kin)), kin)
-            delta = inverse @ (mass_weight * (mt @ a) - force_weight * f + history)
-            if delta @ delta <= limit * max(a @ a, 1e-6):
-                break  # the evaluated state, within tolerance of the answer, is the step's end
-            if self.iterations == self.max_iter:
-                raise ConvergenceError(
-                    f"generalized-alpha: no convergence in {self.max_iter} Newton iterations at t = {t + h:g} s "
-                    f"(last correction {np.abs(delta).max():.3g}); try a smaller dt_global"
-                )
-            a = a - delta
-        system.q, system.qd, system.qdd = q, qd, a
-        system.last_kinematics = kin
-        self._mt_f = (mt, f)
+        k, c = np.ascontiguousarray(stiffness, float), np.ascontiguousarray(damping, float)
+        system.call(system._lib.lh_step, t, h, system._pointer(k), system._pointer(c), self._callback, system._ffi.NULL)
+        self.iterations = system._lib.lh_iterations(system._handle)
 
 
 class RungeKutta4:
@@ -207,22 +151,22 @@ class RungeKutta4:
     iterations = 4
 
     def start(self, system: BodySystem, t: float, forces: ForceFunction) -> None:
-        system.qdd = self._accel(system, t, system.q, system.qd, forces)
+        self._callback = system.callback(forces)
+        self._accelerations(system, t, system.q.copy(), system.qd.copy())
 
-    @staticmethod
-    def _accel(system: BodySystem, t, q, qd, forces: ForceFunction) -> np.ndarray:
-        kin = system.kinematics(q, qd)
-        mt, f = system.system(q, qd, forces(t, system.states(q, qd, None, kin)), kin)
-        return np.linalg.solve(mt, f)
+    def _accelerations(self, system: BodySystem, t: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        system.q[:], system.qd[:] = q, qd
+        system.call(system._lib.lh_accelerations, t, self._callback, system._ffi.NULL)
+        return system.qdd.copy()
 
     def step(
         self, system: BodySystem, t: float, h: float, forces: ForceFunction, stiffness: np.ndarray, damping: np.ndarray
     ) -> None:
-        q, v = system.q, system.qd
-        k1q, k1v = v, self._accel(system, t, q, v, forces)
-        k2q, k2v = v + 0.5 * h * k1v, self._accel(system, t + 0.5 * h, q + 0.5 * h * k1q, v + 0.5 * h * k1v, forces)
-        k3q, k3v = v + 0.5 * h * k2v, self._accel(system, t + 0.5 * h, q + 0.5 * h * k2q, v + 0.5 * h * k2v, forces)
-        k4q, k4v = v + h * k3v, self._accel(system, t + h, q + h * k3q, v + h * k3v, forces)
-        system.q = q + h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
-        system.qd = v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
-        system.qdd = self._accel(system, t + h, system.q, system.qd, forces)
+        q, v = system.q.copy(), system.qd.copy()
+        k1q, k1v = v, self._accelerations(system, t, q, v)
+        k2q, k2v = v + 0.5 * h * k1v, self._accelerations(system, t + 0.5 * h, q + 0.5 * h * k1q, v + 0.5 * h * k1v)
+        k3q, k3v = v + 0.5 * h * k2v, self._accelerations(system, t + 0.5 * h, q + 0.5 * h * k2q, v + 0.5 * h * k2v)
+        k4q, k4v = v + h * k3v, self._accelerations(system, t + h, q + h * k3q, v + h * k3v)
+        q_end = q + h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
+        v_end = v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+        self._accelerations(system, t + h, q_end, v_end)  # leaves the end state and its accelerations bound

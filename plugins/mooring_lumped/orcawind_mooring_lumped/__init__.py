@@ -13,9 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from orcawind.bodies import BodyState, cross
+from orcawind.bodies import BodyState, cross, skew
 from orcawind.errors import DeckError
-from orcawind.integrate import skew
 from orcawind.io.data import resolve
 from orcawind.io.moordyn import MoorDynFile, read_moordyn
 from orcawind.io.openfast import DeckFile
@@ -266,9 +265,7 @@ class Lumped:
         self.system.set_coupled(x, v)
         if self.statics:
             residual = self.system.statics(1e-9 * self.weight, 1000)
-            self._note(
-                f"mooring statics in {self.system.iterations} iterations, largest residual force {residual:.3g} N"
-            )
+            self._note(f"statics in {self.system.iterations} iterations, largest residual force {residual:.3g} N")
         self._time = t0
         self._loads = self._body_loads(bodies)
 

@@ -1,0 +1,75 @@
+/*
+ * libhost.h -- the host's native kernel: free rigid bodies and their generalized-alpha step.
+ *
+ * Each body has coordinates q = (x, y, z of its reference point, roll, pitch, yaw), R = Rz Ry Rx, and
+ * obeys the Newton-Euler equations about the reference point with no small-angle shortcut; a
+ * constant added-mass matrix (A_inf) joins its mass. The loads come from the host through a
+ * callback: the kernel writes the trial states into the bound arrays, the callback fills the bound
+ * forces (6 per body, global frame, about the reference point).
+ *
+ *   lh_create    masses, centres of mass, inertias, added masses
+ *   lh_bind      the caller's arrays, once
+ *   lh_start     accelerations of the bound (q, qd)
+ *   lh_step      one step, Newton iterations calling the loads back
+ *   lh_destroy
+ *
+ * Every call returns an lh_status; errors are kept per instance (lh_last_error).
+ */
+#ifndef LIBHOST_H
+#define LIBHOST_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* cffi-begin */
+typedef enum { LH_OK = 0, LH_ERR_ARGUMENT = 1, LH_ERR_NOT_CONVERGED = 2, LH_ERR_CALLBACK = 3 } lh_status;
+
+/* Fill the bound forces for the bound trial states at time t; non-zero stops the step. */
+typedef int (*lh_forces_fn)(void* user, double t);
+
+typedef struct lh_bodies lh_bodies;
+
+/* count bodies: the reference point at rest (3 each, global), mass (kg), cm (3 each, body frame,
+ * from the reference point), inertia (9 each, row-major, about the reference point, body frame),
+ * added mass (36 each, row-major, global). */
+lh_bodies* lh_create(int count, const double* origin, const double* mass, const double* cm, const double* inertia,
+                     const double* added_mass, char* error, int error_size);
+void lh_destroy(lh_bodies* bodies);
+const char* lh_last_error(const lh_bodies* bodies);
+
+/* The caller's arrays: q, qd, qdd (6 each; during a step q and qd show the trial state the loads
+ * are asked at, and at its end the end state); that trial state also as position (3),
+ * rotation (9, row-major body-to-global), velocity (3), angular velocity (3), angular acceleration
+ * (3, at the state lh_start / lh_step leave); forces (6 each) the callback fills. */
+int lh_bind(lh_bodies* bodies, double* q, double* qd, double* qdd, double* position, double* rotation,
+            double* velocity, double* angular_velocity, double* angular_acceleration, double* forces);
+
+/* Fill the bound position, rotation, velocity and angular velocity from the bound q and qd (after
+ * the caller set them: before the first start, or to restart from a new state). */
+int lh_place(lh_bodies* bodies);
+
+/* Generalized-alpha (Chung & Hulbert 1993, force averaging) with spectral radius rho_inf; Newton
+ * stops when |correction| <= tolerance |acceleration| (2-norms). */
+int lh_set_scheme(lh_bodies* bodies, double rho_inf, double tolerance, int max_iterations);
+
+/* The accelerations qdd of the bound (q, qd) at time t (the loads called back once). */
+int lh_accelerations(lh_bodies* bodies, double t, lh_forces_fn forces, void* user);
+
+/* Start: lh_accelerations, and the state generalized-alpha carries. */
+int lh_start(lh_bodies* bodies, double t, lh_forces_fn forces, void* user);
+
+/* One step t -> t + h of the bound state; stiffness and damping ((6 n)^2 row-major) are the loads'
+ * estimates for the iteration matrix. The end state is the last one the loads were evaluated at. */
+int lh_step(lh_bodies* bodies, double t, double h, const double* stiffness, const double* damping,
+            lh_forces_fn forces, void* user);
+
+/* Newton iterations of the last step. */
+int lh_iterations(const lh_bodies* bodies);
+/* cffi-end */
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,90 @@
+// The C ABI: every call catches, keeps the message, returns a status.
+#include <cstring>
+#include <exception>
+#include <stdexcept>
+
+#include "bodies.hpp"
+
+struct lh_bodies {
+    host::Bodies bodies;
+};
+
+#define LH_EXPORT extern "C" __attribute__((visibility("default")))
+
+namespace {
+
+template <class F>
+int guarded(lh_bodies* b, F&& body) {
+    if (!b) return LH_ERR_ARGUMENT;
+    try {
+        body(b->bodies);
+        return LH_OK;
+    } catch (const std::invalid_argument& e) {
+        b->bodies.error = e.what();
+        return LH_ERR_ARGUMENT;
+    } catch (const std::exception& e) {
+        b->bodies.error = e.what();
+        return std::strstr(e.what(), "callback") ? LH_ERR_CALLBACK : LH_ERR_NOT_CONVERGED;
+    }
+}
+
+}  // namespace
+
+LH_EXPORT lh_bodies* lh_create(int count, const double* origin, const double* mass, const double* cm,
+                               const double* inertia, const double* added_mass, char* error, int error_size) {
+    try {
+        if (!origin || !mass || !cm || !inertia || !added_mass) throw std::invalid_argument("lh_create: null array");
+        return new lh_bodies{host::Bodies(count, origin, mass, cm, inertia, added_mass)};
+    } catch (const std::exception& e) {
+        if (error && error_size > 0) {
+            std::strncpy(error, e.what(), static_cast<std::size_t>(error_size) - 1);
+            error[error_size - 1] = '\0';
+        }
+        return nullptr;
+    }
+}
+
+LH_EXPORT void lh_destroy(lh_bodies* bodies) { delete bodies; }
+
+LH_EXPORT const char* lh_last_error(const lh_bodies* bodies) {
+    return bodies ? bodies->bodies.error.c_str() : "null bodies";
+}
+
+LH_EXPORT int lh_bind(lh_bodies* bodies, double* q, double* qd, double* qdd, double* position, double* rotation,
+                      double* velocity, double* angular_velocity, double* angular_acceleration, double* forces) {
+    return guarded(bodies, [&](host::Bodies& b) {
+        b.bind(q, qd, qdd, position, rotation, velocity, angular_velocity, angular_acceleration, forces);
+    });
+}
+
+LH_EXPORT int lh_place(lh_bodies* bodies) {
+    return guarded(bodies, [&](host::Bodies& b) { b.place_bound(); });
+}
+
+LH_EXPORT int lh_set_scheme(lh_bodies* bodies, double rho_inf, double tolerance, int max_iterations) {
+    return guarded(bodies, [&](host::Bodies& b) { b.set_scheme(rho_inf, tolerance, max_iterations); });
+}
+
+LH_EXPORT int lh_accelerations(lh_bodies* bodies, double t, lh_forces_fn forces, void* user) {
+    return guarded(bodies, [&](host::Bodies& b) {
+        if (!forces) throw std::invalid_argument("null callback");
+        b.accelerations(t, forces, user);
+    });
+}
+
+LH_EXPORT int lh_start(lh_bodies* bodies, double t, lh_forces_fn forces, void* user) {
+    return guarded(bodies, [&](host::Bodies& b) {
+        if (!forces) throw std::invalid_argument("null callback");
+        b.start(t, forces, user);
+    });
+}
+
+LH_EXPORT int lh_step(lh_bodies* bodies, double t, double h, const double* stiffness, const double* damping,
+                      lh_forces_fn forces, void* user) {
+    return guarded(bodies, [&](host::Bodies& b) {
+        if (!forces) throw std::invalid_argument("null callback");
+        b.step(t, h, stiffness, damping, forces, user);
+    });
+}
+
+LH_EXPORT int lh_iterations(const lh_bodies* bodies) { return bodies ? bodies->bodies.iterations() : -1; }
