@@ -1,0 +1,66 @@
+"""liblumped and libhost refuse misuse with a status and a message, never a crash."""
+
+import numpy as np
+import pytest
+from orcawind_mooring_lumped.native import FIXED, Environment, LineSpec, LumpedSystem, MooringError, PointSpec, _load
+
+from orcawind.bodies import MassProperties
+from orcawind.integrate import BodySystem, FreeBody, _host
+
+
+def two_point_system() -> LumpedSystem:
+    points = [PointSpec(FIXED, (0.0, 0.0, -50.0)), PointSpec(FIXED, (40.0, 0.0, -50.0))]
+    return LumpedSystem(
+        Environment(9.81, 1025.0, 100.0), points, [LineSpec(0, 1, 4, 45.0, 0.1, 50.0, 1e8, 0, 1, 1, 0, 0)]
+    )
+
+
+def test_liblumped_refuses_bad_systems_and_calls():
+    ffi, lib = _load()
+    error = ffi.new("char[]", 200)
+    env = ffi.new("lm_environment*", {"gravity": 9.81, "water_density": 1025.0, "depth": 100.0})
+    points = ffi.new("lm_point[]", [{"kind": 0, "position": [0, 0, -50]}, {"kind": 0, "position": [1, 0, -50]}])
+    lines = ffi.new("lm_line[]", [{"point_a": 0, "point_b": 7, "segments": 2, "length": 2.0, "diameter": 0.1,
+                                   "mass_per_length": 1.0, "ea": 1e6}])  # fmt: skip
+    assert lib.lm_create(env, points, 2, lines, 1, error, 200) == ffi.NULL
+    assert "line 1" in ffi.string(error).decode() and "end points" in ffi.string(error).decode()
+    assert lib.lm_create(ffi.NULL, points, 2, lines, 1, error, 200) == ffi.NULL
+    assert lib.lm_step(ffi.NULL, 0.1, 1) != 0 and lib.lm_iterations(ffi.NULL) == -1
+    system = two_point_system()
+    for call, expected in [
+        (lambda: system.step(0.0, True), "step must be > 0"),
+        (lambda: system.commit(), "no step to keep"),
+        (lambda: system._check(lib.lm_line_nodes(system._handle, 5, ffi.new("double[]", 15)), "nodes"), "out of range"),
+        (lambda: system.set_scheme(7, 0.8, 1e-6), "scheme"),
+        (lambda: system.winch_state(0), "out of range"),
+        (lambda: system.add_winch([0, 9], "fixed", 1e6, 0.0, 10.0), "not one of the 2 points"),
+    ]:  # fmt: skip
+        with pytest.raises(MooringError) as failure:
+            call()
+        assert expected in str(failure.value)
+
+
+def test_libhost_refuses_bad_bodies_and_calls():
+    ffi, lib = _host()
+    error = ffi.new("char[]", 200)
+    zeros = ffi.new("double[]", 36)
+    assert lib.lh_create(1, zeros, zeros, zeros, zeros, zeros, error, 200) == ffi.NULL  # mass 0
+    assert "mass must be > 0" in ffi.string(error).decode()
+    assert lib.lh_create(0, zeros, zeros, zeros, zeros, zeros, error, 200) == ffi.NULL
+    assert lib.lh_step(ffi.NULL, 0.0, 0.1, zeros, zeros, ffi.NULL, ffi.NULL) != 0
+    body = FreeBody("b", np.zeros(3), MassProperties(1e3, np.zeros(3), np.eye(3) * 1e3), np.zeros((6, 6)))
+    system = BodySystem([body], np.zeros(6), np.zeros(6))
+    status = lib.lh_step(system._handle, 0.0, 0.1, zeros, zeros, ffi.NULL, ffi.NULL)
+    assert status == 1 and "callback" in ffi.string(lib.lh_last_error(system._handle)).decode()
+
+
+def test_a_failing_load_callback_surfaces_as_the_python_error():
+    body = FreeBody("b", np.zeros(3), MassProperties(1e3, np.zeros(3), np.eye(3) * 1e3), np.zeros((6, 6)))
+    system = BodySystem([body], np.zeros(6), np.zeros(6))
+    from orcawind.integrate import GeneralizedAlpha
+
+    def broken(t, states):
+        raise ValueError("the loads broke")
+
+    with pytest.raises(ValueError, match="the loads broke"):
+        GeneralizedAlpha().start(system, 0.0, broken)
