@@ -1,4 +1,4 @@
-"""`orcawind run | validate | stats | plot | plugins | export-turbine | keys`.
+"""`orcawind run | validate | stats | plot | plugins | export-turbine | kaimal | keys`.
 
 User errors print one line and exit with status 2; nothing the user can fix shows a traceback.
 """
@@ -124,6 +124,23 @@ def cmd_keys(args) -> int:
     return 0
 
 
+def cmd_kaimal(args) -> int:
+    from .environment.kaimal import kaimal_box
+    from .environment.turbsim import write_bts
+
+    try:
+        box = kaimal_box(
+            args.speed, args.hub_height, args.ti / 100.0, args.shear, tuple(args.grid), tuple(args.size),
+            args.dt, args.duration, args.seed,
+        )  # fmt: skip
+    except ValueError as exc:
+        raise OrcawindError(f"kaimal: {exc}") from None
+    write_bts(args.output, box)
+    nt, nz, ny, _ = box.velocity.shape
+    print(f"wrote {args.output} ({ny} x {nz} grid, {nt} steps of {args.dt:g} s): {box.description}")
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="orcawind", description="Coupled simulation of floating offshore wind turbines.")
     p.add_argument("--version", action="version", version=f"orcawind {__version__}")
@@ -169,6 +186,19 @@ def parser() -> argparse.ArgumentParser:
     q.add_argument("-o", "--output", required=True, help="model file to write")
     q.add_argument("--turbine", help="turbine name (default: the first)")
     q.set_defaults(func=cmd_export_turbine)
+
+    q = sub.add_parser("kaimal", help="write an IEC Kaimal turbulence box as a TurbSim .bts file (Veers' method)")
+    q.add_argument("--speed", type=float, required=True, help="mean speed at the hub height (m/s)")
+    q.add_argument("--hub-height", type=float, required=True, help="hub height (m)")
+    q.add_argument("--ti", type=float, required=True, help="turbulence intensity of u at the hub (%%)")
+    q.add_argument("--shear", type=float, default=0.14, help="power-law shear exponent (default 0.14)")
+    q.add_argument("--grid", type=int, nargs=2, default=[15, 15], metavar=("NY", "NZ"), help="grid points")
+    q.add_argument("--size", type=float, nargs=2, default=[260.0, 260.0], metavar=("WIDTH", "HEIGHT"), help="m")
+    q.add_argument("--dt", type=float, default=0.05, help="time step (s)")
+    q.add_argument("--duration", type=float, default=660.0, help="length of the periodic box (s)")
+    q.add_argument("--seed", type=int, default=1, help="random seed")
+    q.add_argument("-o", "--output", required=True, help=".bts file to write")
+    q.set_defaults(func=cmd_kaimal)
 
     q = sub.add_parser("keys", help="print the reference of every case-file key (Markdown)")
     q.set_defaults(func=cmd_keys)

@@ -48,3 +48,55 @@ def test_damaged_files_are_refused(tmp_path):
         with pytest.raises(OrcawindError) as error:
             read_bts(tmp_path / f"{name}.bts")
         assert expected in str(error.value) and name in str(error.value)
+
+
+def test_kaimal_box_has_the_iec_spectra_and_coherence(tmp_path):
+    """A generated box (9 x 9 over 240 m, 0.1 s, 1200 s): v and w carry exactly the Kaimal variance of
+    the record's frequency comb (their phases alone are random), u on average over 40 boxes within 3 %;
+    sigma_v / sigma_u and sigma_w / sigma_u follow; the mean profile is the power law; the u co-coherence
+    of neighbouring points follows IEC's exponential model at low frequencies; and the box survives
+    a .bts round trip. The same seed gives the same box."""
+    from orcawind.environment.kaimal import SIGMA_RATIOS, iec_coherence, kaimal_box, kaimal_spectrum
+
+    speed, hub, ti = 12.0, 150.0, 0.18
+    box = kaimal_box(speed, hub, ti, 0.14, grid=(9, 9), size=(240.0, 240.0), dt=0.1, duration=1200.0, seed=3)
+    f = np.fft.rfftfreq(12000, 0.1)[1:]
+    expected = [np.sum(kaimal_spectrum(f, r * ti * speed, length * 42.0, speed)) * f[0]
+                for r, length in zip(SIGMA_RATIOS, (8.1, 2.7, 0.66))]  # fmt: skip
+    fluctuation = box.velocity - box.velocity.mean(axis=0)
+    variance = fluctuation.var(axis=0)  # (nz, ny, 3)
+    assert np.allclose(variance[..., 1], expected[1], rtol=1e-4) and np.allclose(
+        variance[..., 2], expected[2], rtol=1e-4
+    )
+    u_variance = []  # u's variance is random (the Cholesky mixes the phases): its mean over 40 boxes
+    for seed in range(40):
+        small = kaimal_box(speed, hub, ti, 0.14, grid=(3, 3), size=(240.0, 240.0), dt=0.1, duration=1200.0, seed=seed)
+        u_variance.append(small.velocity[..., 0].var(axis=0).mean())
+    assert abs(np.mean(u_variance) / expected[0] - 1) < 0.03  # the mean's own scatter: 0.8 %
+    profile = box.velocity[..., 0].mean(axis=(0, 2))
+    assert np.allclose(profile, speed * (box.z / hub) ** 0.14, rtol=1e-5)
+    segments = 1200  # 120 s
+    spectra = np.fft.rfft(fluctuation[:, :, :, 0].reshape(10, segments, 9, 9), axis=1)  # (segment, f, z, y)
+    band = np.fft.rfftfreq(segments, 0.1)
+    cross = (spectra[..., 1:] * np.conj(spectra[..., :-1])).mean(axis=(0, 2, 3)).real  # neighbours 30 m apart
+    auto = (np.abs(spectra) ** 2).mean(axis=(0, 2, 3))
+    for frequency in (0.01, 0.02, 0.04):
+        k = np.argmin(abs(band - frequency))
+        assert abs(cross[k] / auto[k] - iec_coherence(band[k], 30.0, speed, hub)) < 0.1
+    write_bts(tmp_path / "kaimal.bts", box)
+    assert np.abs(read_bts(tmp_path / "kaimal.bts").velocity - box.velocity).max() < 0.01
+    again = kaimal_box(speed, hub, ti, 0.14, grid=(9, 9), size=(240.0, 240.0), dt=0.1, duration=1200.0, seed=3)
+    assert np.array_equal(again.velocity, box.velocity)
+
+
+def test_kaimal_from_the_command_line(tmp_path):
+    from casebuild import cli
+
+    out = tmp_path / "box.bts"
+    run = cli("kaimal", "--speed", "8", "--hub-height", "150", "--ti", "12", "--grid", "5", "5", "--duration", "60",
+              "--seed", "4", "-o", str(out))  # fmt: skip
+    assert run.returncode == 0, run.stderr
+    box = read_bts(out)
+    assert box.velocity.shape == (1200, 5, 5, 3) and box.mean_speed == 8.0 and "seed 4" in box.description
+    bad = cli("kaimal", "--speed", "8", "--hub-height", "20", "--ti", "12", "-o", str(out))
+    assert bad.returncode == 2 and "grid reaches" in bad.stderr and "Traceback" not in bad.stderr
