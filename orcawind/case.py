@@ -77,9 +77,26 @@ WIND = {
     "kind": Option(
         "string",
         "steady",
-        "`steady` (InflowWind WindType 1) or `uniform`: speed varying in time (WindType 2)",
-        choices=("steady", "uniform"),
+        "`steady` (InflowWind WindType 1), `uniform`: speed varying in time (WindType 2), `turbsim`: a "
+        "TurbSim full-field .bts box (WindType 3), or `kaimal`: an IEC Kaimal box generated for the case",
+        choices=("steady", "uniform", "turbsim", "kaimal"),
     ),
+    "file": Option("string", "", "kind turbsim: the .bts file, relative to the case"),
+    "turbulence_intensity": Option("number", 0.0, "kind kaimal: of u at the reference height", "%", minimum=0.0),
+    "seed": Option("integer", 1, "kind kaimal: random seed"),
+    "grid": Option("vector", [15.0, 15.0], "kind kaimal: grid points across (y) and up (z)", length=2, minimum=2.0),
+    "size": Option(
+        "vector",
+        [260.0, 260.0],
+        "kind kaimal: width and height of the grid, about the hub",
+        "m",
+        length=2,
+        positive=True,
+    ),  # fmt: skip
+    "dt": Option("number", 0.05, "kind kaimal: time step of the box", "s", positive=True),
+    "duration": Option(
+        "number", None, "kind kaimal: length of the periodic box; default tmax + 60 s", "s", positive=True
+    ),  # fmt: skip
     "speed": Option("number", None, "horizontal speed at the reference height (kind steady)", "m/s", minimum=0.0),
     "times": Option("vector", [], "kind uniform: sample times, increasing", "s"),
     "speeds": Option(
@@ -166,6 +183,7 @@ class Wind:
     shear_exponent: float
     direction: float  # rad
     upflow: float  # rad
+    field: Any = None  # turbsim, kaimal: the FullField
 
 
 @dataclass
@@ -318,6 +336,30 @@ def _mass(b: dict, file: str, prefix: str, base: Path) -> MassProperties:
     return MassProperties(b["mass"], np.array(b["cm"]), np.diag(b["inertia"]))
 
 
+def _wind_field(w: dict, tmax: float, file: str, path: Path):
+    """The full field of a `turbsim` or `kaimal` wind, or None."""
+    from .environment.kaimal import kaimal_box
+    from .environment.turbsim import read_bts
+
+    if w["kind"] == "turbsim":
+        if not w["file"]:
+            raise CaseError(file, "environment.wind.file", "kind turbsim needs the .bts file")
+        return read_bts(path.parent / w["file"])
+    if w["kind"] != "kaimal":
+        return None
+    for key in ("speed", "reference_height"):
+        if w[key] is None:
+            raise CaseError(file, f"environment.wind.{key}", "kind kaimal needs it (a positive number)")
+    grid = tuple(int(v) for v in w["grid"])
+    try:
+        return kaimal_box(
+            w["speed"], w["reference_height"], w["turbulence_intensity"] / 100.0, w["shear_exponent"], grid,
+            tuple(w["size"]), w["dt"], w["duration"] or tmax + 60.0, w["seed"],
+        )  # fmt: skip
+    except ValueError as exc:
+        raise CaseError(file, "environment.wind", str(exc)) from None
+
+
 def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
     file = file or str(path)
     for key in data:
@@ -347,6 +389,9 @@ def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
         if any(b <= a for a, b in zip(times, times[1:])):
             raise CaseError(file, "environment.wind.times", f"expected increasing times, got {times}")
         w["speed"] = speeds[0]
+    field = _wind_field(w, sim["tmax"], file, path)
+    if field is not None:
+        w["speed"] = field.mean_speed
     wind = Wind(
         w["kind"],
         w["times"],
@@ -356,6 +401,7 @@ def parse_case(data: dict, path: Path, file: str | None = None) -> Case:
         w["shear_exponent"],
         np.radians(w["direction"]),
         np.radians(w["upflow"]),
+        field,
     )
 
     raw_bodies = data.get("bodies", [])

@@ -93,6 +93,21 @@ class Turbine:
     ) -> None:
         self._check(self._lib.lf_set_wind_steady(self._h, speed, ref_height, shear_exponent, direction, upflow))
 
+    def bind_wind_field(self, field, direction: float = 0.0) -> None:
+        """A TurbSim-style full field (orcawind.environment.turbsim.FullField), kept alive here."""
+        data = np.ascontiguousarray(field.velocity, dtype=np.float32)
+        nt, nz, ny, _ = data.shape
+        dy = float(field.y[1] - field.y[0]) if ny > 1 else 1.0
+        dz = float(field.z[1] - field.z[0]) if nz > 1 else 1.0
+        self._field = data  # libfast reads it in place
+        pointer = self._ffi.cast("float *", self._ffi.from_buffer(data))
+        self._check(
+            self._lib.lf_bind_wind_field(
+                self._h, pointer, nt, nz, ny, field.dt, float(field.y[0]), dy, float(field.z[0]), dz,
+                field.mean_speed, direction, int(field.periodic),
+            )
+        )  # fmt: skip
+
     def set_wind_uniform(
         self, times, speeds, ref_height: float, shear_exponent: float, direction: float = 0.0, upflow: float = 0.0
     ) -> None:

@@ -118,7 +118,7 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
                 base.velocity + base.angular_velocity.cross(el.position - base.position) + spin.cross(arm);
             el.normal = nd.cos_k * en0 - nd.sin_k * ez0;
             el.tangential = et;
-            const Vec3 undisturbed = wind.at(el.position, reference_speed);
+            const Vec3 undisturbed = wind.at(el.position, reference_speed, time);
             v_sum += undisturbed - v_struct;  // rotor averages (RtVAvgxh, skew) of the undisturbed wind
             Vec3 u = undisturbed;
             if (model_.bem.tower_potential) {
@@ -210,7 +210,7 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
             const double below = i > 0 ? tw[i].height - tw[i - 1].height : 0.0;
             const double above = i + 1 < tw.size() ? tw[i + 1].height - tw[i].height : 0.0;
             const Vec3 arm = tw[i].height * tower_axis;
-            const Vec3 v = wind.at(base.position + arm, reference_speed) -
+            const Vec3 v = wind.at(base.position + arm, reference_speed, time) -
                            (base.velocity + base.angular_velocity.cross(arm));
             const Vec3 across = v - v.dot(tower_axis) * tower_axis;
             const Vec3 f = 0.5 * rho * tw[i].cd * tw[i].diameter * across.norm() * across * 0.5 * (below + above);
@@ -229,7 +229,7 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
     const Vec3 m_hub = moment - (hub - base.position).cross(force);
     const Vec3 zh = std::cos(in.azimuth) * zs - std::sin(in.azimuth) * ys;
     const Vec3 yh = zh.cross(xs);
-    const Vec3 wind_hub = wind.at(hub, reference_speed);
+    const Vec3 wind_hub = wind.at(hub, reference_speed, time);
     const double area = kPi * swept_radius_ * swept_radius_;
     const double qa = 0.5 * rho * area * v_axial * v_axial;
     const double power = m_hub.dot(xs) * in.omega;

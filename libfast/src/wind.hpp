@@ -1,6 +1,7 @@
 // Steady or uniform wind, as InflowWind's WindTypes 1 and 2 (speed column):
 // a power-law profile over the height above z = 0, a propagation direction and
-// an upflow angle; the hub-height speed constant or interpolated in time.
+// an upflow angle; the hub-height speed constant or interpolated in time. Or a
+// full field of frozen turbulence (WindType 3, TurbSim's boxes).
 #pragma once
 
 #include <algorithm>
@@ -29,13 +30,57 @@ struct SteadyWind {
         return speeds[i - 1] + f * (speeds[i] - speeds[i - 1]);
     }
 
-    Vec3 at(const Vec3 &p, double reference_speed) const {
+    // A full field (TurbSim's boxes, InflowWind's WindType 3), bound by the caller: frozen
+    // turbulence on a y-z grid, convected along `direction` at `field_speed`.
+    const float *field = nullptr;  // (nt, nz, ny, 3) u, v, w in the wind's frame (x along direction)
+    int nt = 0, nz = 0, ny = 0;
+    double field_dt = 0, y0 = 0, dy = 1, z0 = 0, dz = 1, field_speed = 0;
+    bool periodic = true;
+
+    Vec3 at(const Vec3 &p, double reference_speed, double time) const {
+        if (field) return field_at(p, time);
         if (reference_speed == 0.0) return Vec3::Zero();
         double factor = 1.0;
         if (shear_exponent != 0.0) factor = p.z() > 0.0 ? std::pow(p.z() / ref_height, shear_exponent) : 0.0;
         double u = reference_speed * factor;
         double ch = std::cos(upflow);
         return Vec3(u * ch * std::cos(direction), u * ch * std::sin(direction), u * std::sin(upflow));
+    }
+
+    // the field at p and time `now`: the slice that passed x = 0 at now - x / U, bilinear across the
+    // grid (held at its edges), linear in time (periodic boxes wrap, others hold their ends)
+    Vec3 field_at(const Vec3 &p, double now) const {
+        const double c = std::cos(direction), s = std::sin(direction);
+        const double x = c * p.x() + s * p.y(), y = -s * p.x() + c * p.y();
+        double k = (now - x / field_speed) / field_dt;
+        if (periodic) {
+            k = std::fmod(k, static_cast<double>(nt));
+            if (k < 0) k += nt;
+        } else {
+            k = std::clamp(k, 0.0, static_cast<double>(nt - 1));
+        }
+        const auto cell = [](double v, int n, int &i, double &f) {
+            v = std::clamp(v, 0.0, static_cast<double>(n - 1));
+            i = std::min(static_cast<int>(v), std::max(n - 2, 0));
+            f = n > 1 ? v - i : 0.0;
+        };
+        int it, iy, iz;
+        double ft, fy, fz;
+        cell(k, periodic ? nt + 1 : nt, it, ft);
+        cell((y - y0) / dy, ny, iy, fy);
+        cell((p.z() - z0) / dz, nz, iz, fz);
+        Vec3 w = Vec3::Zero();
+        for (int a = 0; a < 2; ++a) {
+            const int t = (it + a) % nt;
+            const double wt = a ? ft : 1 - ft;
+            for (int b = 0; b < (nz > 1 ? 2 : 1); ++b)
+                for (int d = 0; d < (ny > 1 ? 2 : 1); ++d) {
+                    const double weight = wt * (b ? fz : 1 - fz) * (d ? fy : 1 - fy);
+                    const float *v = field + ((static_cast<size_t>(t) * nz + iz + b) * ny + iy + d) * 3;
+                    w += weight * Vec3(v[0], v[1], v[2]);
+                }
+        }
+        return Vec3(c * w.x() - s * w.y(), s * w.x() + c * w.y(), w.z());
     }
 };
 

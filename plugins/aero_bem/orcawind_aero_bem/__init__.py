@@ -92,7 +92,9 @@ class BemTurbine:
         self.lib = Turbine(model.to_text())
         wind = case.wind
         ref = wind.reference_height if wind.reference_height is not None else _first_hub_height(case)
-        if wind.kind == "uniform":
+        if wind.field is not None:
+            self.lib.bind_wind_field(wind.field, wind.direction)
+        elif wind.kind == "uniform":
             self.lib.set_wind_uniform(wind.times, wind.speeds, ref, wind.shear_exponent, wind.direction, wind.upflow)
         else:
             self.lib.set_wind_steady(wind.speed, ref, wind.shear_exponent, wind.direction, wind.upflow)
