@@ -81,6 +81,32 @@ int main(int argc, char **argv) {
         free(out);
     }
     lf_destroy(t);
+
+    /* a full wind field: misuse, then a small box smaller than the rotor (its edges hold) */
+    if (lf_create_from_file(argv[1], &t, error, sizeof error) != LF_OK) return 1;
+    {
+        double kin[LF_KIN_SIZE], loads[LF_LOADS_SIZE], *out;
+        float field[4 * 3 * 5 * 3];
+        const int n = lf_output_count(t);
+        int k, i;
+        out = (double *)calloc((size_t)n, sizeof(double));
+        for (i = 0; i < 4 * 3 * 5 * 3; ++i) field[i] = (i % 3 == 0) ? 9.0f + 0.01f * (float)i : 0.1f;
+        identity(kin);
+        EXPECT(lf_bind_wind_field(NULL, field, 4, 3, 5, 0.5, -50.0, 25.0, 100.0, 50.0, 10.0, 0.0, 1) == LF_ERR_NULL);
+        EXPECT(lf_bind_wind_field(t, NULL, 4, 3, 5, 0.5, -50.0, 25.0, 100.0, 50.0, 10.0, 0.0, 1) == LF_ERR_NULL);
+        EXPECT(lf_bind_wind_field(t, field, 0, 3, 5, 0.5, -50.0, 25.0, 100.0, 50.0, 10.0, 0.0, 1) == LF_ERR_ARGUMENT);
+        EXPECT(lf_bind_wind_field(t, field, 4, 3, 5, 0.5, -50.0, 25.0, 100.0, 50.0, 0.0, 0.0, 1) == LF_ERR_ARGUMENT);
+        EXPECT(lf_bind_wind_field(t, field, 4, 3, 5, NAN, -50.0, 25.0, 100.0, 50.0, 10.0, 0.0, 1) == LF_ERR_ARGUMENT);
+        EXPECT(lf_bind_wind_field(t, field, 4, 3, 5, 0.5, -50.0, 25.0, 100.0, 50.0, 10.0, 0.3, 0) == LF_OK);
+        EXPECT(lf_bind_kinematics(t, kin) == LF_OK && lf_bind_loads(t, loads) == LF_OK);
+        EXPECT(lf_bind_outputs(t, out, n) == LF_OK && lf_set_rotor_speed(t, 0.7) == LF_OK);
+        EXPECT(lf_start(t, 0.0) == LF_OK);
+        for (k = 1; k <= 40; ++k) EXPECT(lf_step(t, 0.2 * k) == LF_OK);  /* past the box's 2 s: held */
+        for (i = 0; i < LF_LOADS_SIZE; ++i) EXPECT(isfinite(loads[i]));
+        EXPECT(loads[0] > 1e5);
+        free(out);
+    }
+    lf_destroy(t);
     if (failures) fprintf(stderr, "%d failure(s)\n", failures);
     return failures ? 1 : 0;
 }
