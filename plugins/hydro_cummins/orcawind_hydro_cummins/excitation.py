@@ -51,12 +51,22 @@ class WaveLoads:
             times = grid * np.arange(count)
             return np.concatenate([self._direct(t) for t in np.array_split(times, max(1, count // 500))])
         n, k = comb
+        d_omega = self.waves.omega[0] / k[0]
 
         def series(coefficients: np.ndarray, index: np.ndarray = k) -> np.ndarray:
-            """sum_k c_k e^{i omega_k t_j} (count, columns), complex: the sea repeats after n grid steps."""
-            spectrum = np.zeros((n, coefficients.shape[1]), complex)
-            np.add.at(spectrum, index % n, coefficients)
-            return (n * np.fft.ifft(spectrum, axis=0))[np.arange(count) % n]
+            """sum_k c_k e^{i k d_omega t_j} (count, columns), complex: by inverse FFT when the sea repeats
+            after a whole number n of grid steps, else summed directly in blocks of times."""
+            if n is not None:
+                spectrum = np.zeros((n, coefficients.shape[1]), complex)
+                np.add.at(spectrum, index % n, coefficients)
+                return (n * np.fft.ifft(spectrum, axis=0))[np.arange(count) % n]
+            times = grid * np.arange(count)
+            return np.concatenate(
+                [
+                    np.exp(1j * d_omega * np.outer(block, index)) @ coefficients
+                    for block in np.array_split(times, max(1, count // 200))
+                ]
+            )
 
         out[:, 0] = series(self.waves.complex_amplitudes()[:, None]).real[:, 0]
         if self._first is not None:
@@ -125,11 +135,13 @@ class WaveLoads:
         return self._pairs
 
 
-def _comb(omega: np.ndarray, grid: float) -> tuple[int, np.ndarray] | None:
-    """(FFT size, integer indices k) when omega = k d_omega and 2 pi / d_omega is a whole number of grid steps."""
-    d_omega = np.min(np.diff(omega)) if len(omega) > 1 else omega[0]
+def _comb(omega: np.ndarray, grid: float) -> tuple[int | None, np.ndarray] | None:
+    """Integer indices k when omega = k d_omega (a comb: JONSWAP seas, records), with the FFT size when
+    2 pi / d_omega is also a whole number of grid steps (else None); None off a comb."""
+    steps = np.diff(omega)
+    d_omega = np.min(steps[steps > 0]) if len(omega) > 1 else omega[0]
     k = omega / d_omega
+    if not np.allclose(k, np.round(k), atol=1e-6):
+        return None
     n = 2 * np.pi / (d_omega * grid)
-    if np.allclose(k, np.round(k), atol=1e-6) and abs(n - round(n)) < 1e-6:
-        return int(round(n)), np.round(k).astype(int)
-    return None
+    return (int(round(n)) if abs(n - round(n)) < 1e-6 else None), np.round(k).astype(int)

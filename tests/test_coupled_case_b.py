@@ -1,0 +1,64 @@
+"""The coupled IEA 15 MW on the VolturnUS-S against OpenFAST in the paper's Case B conditions, with the
+reference's own wind box and wave record (caseB_dev, 1200 s): free platform (Cummins hydrodynamics,
+full QTF), the deck's mooring (lumped lines), ROSCO, the turbine sub-stepping at 0.02 s inside the
+host's 0.2 s steps. Statistics over t >= 200 s (the reference's second window)."""
+
+import json
+
+import numpy as np
+from casebuild import run_case
+from conftest import REFERENCE
+
+CASE = f"""
+[simulation]
+tmax = 1200.0
+dt_global = 0.2
+dt_turbine = 0.02
+[environment.wind]
+kind = "turbsim"
+file = "{REFERENCE / "caseB_dev.bts"}"
+reference_height = 150.0
+[environment.waves]
+kind = "record"
+file = "{REFERENCE / "caseB_dev_wave.txt"}"
+[[bodies]]
+name = "platform"
+dynamics = "free"
+structure = "rosco:IEA-15-240-RWT-UMaineSemi"
+[bodies.hydro]
+backend = "cummins"
+[mooring]
+backend = "lumped"
+[[turbines]]
+name = "T1"
+body = "platform"
+model = "rosco:IEA-15-240-RWT-UMaineSemi"
+rotor_speed = 7.56
+pitch = 6.0
+[turbines.controller]
+backend = "rosco"
+"""
+
+# channel: (tolerance on the mean, relative; tolerance on the standard deviation, relative)
+CHECKS = {
+    "RotSpeed": (0.02, 0.15),
+    "GenPwr": (0.03, 0.15),
+    "RtAeroFxh": (0.03, 0.15),
+    "PtfmSurge": (0.03, 0.15),
+    "PtfmHeave": (0.05, 0.15),
+    "PtfmPitch": (0.03, 0.15),
+    "FAIRTEN1": (0.02, 0.15),
+}
+
+
+def test_case_b_statistics_match_openfast(tmp_path):
+    ours = run_case(tmp_path, CASE)
+    theirs = json.loads((REFERENCE / "summary.json").read_text())["caseB_dev_from200"]["stats"]
+    late = ours["Time"] >= 200.0
+    for channel, (mean_tol, std_tol) in CHECKS.items():
+        x, ref = ours[channel][late], theirs[channel]
+        assert abs(x.mean() / ref["mean"] - 1) < mean_tol, (channel, x.mean(), ref["mean"])
+        assert abs(x.std() / ref["std"] - 1) < std_tol, (channel, x.std(), ref["std"])
+    pitch = ours["BldPitch1"][late]
+    assert abs(pitch.mean() - theirs["BldPitch1"]["mean"]) < 0.3  # deg
+    assert np.isfinite(ours["PtfmYaw"]).all()  # its mean differs (see the closing notes: no gyroscopic moment)
