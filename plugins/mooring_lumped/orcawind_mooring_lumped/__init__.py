@@ -9,15 +9,12 @@ fairleads goes to the host's iteration matrix."""
 from __future__ import annotations
 
 from collections.abc import Mapping
-from pathlib import Path
 
 import numpy as np
 
 from orcawind.bodies import BodyState, cross, skew
 from orcawind.errors import DeckError
-from orcawind.io.data import resolve
-from orcawind.io.moordyn import MoorDynFile, read_moordyn
-from orcawind.io.openfast import DeckFile
+from orcawind.io.moordyn import MoorDynFile
 from orcawind.plugins import BackendContext, BackendSpec, hookimpl
 from orcawind.schema import Option
 
@@ -35,6 +32,8 @@ from .native import (
     MooringError,
     PointSpec,
 )
+from .source import OPTIONS as SOURCE_OPTIONS
+from .source import mooring_source
 
 WINCH = {
     "path": Option(
@@ -59,17 +58,7 @@ WINCH = {
     "damping": Option("number", 0.0, "fixed, payout: axial damping, as BA", "N s", minimum=0.0),
 }
 OPTIONS = {
-    "file": Option(
-        "string",
-        "rosco:IEA-15-240-RWT-UMaineSemi",
-        "MoorDyn input file (relative to the case), or `rosco:NAME` for the MooringFile of that OpenFAST deck",
-    ),
-    "body": Option(
-        "string", "", "the body Vessel and Coupled points ride on; default the first free body, else the first"
-    ),
-    "depth": Option(
-        "number", None, "water depth; default the file's WtrDpth, else the OpenFAST deck's", "m", positive=True
-    ),
+    **SOURCE_OPTIONS,
     "scheme": Option(
         "string",
         "implicit",
@@ -106,26 +95,13 @@ ANCHORED = ("fixed", "anchor")
 MOVING = ("vessel", "coupled")
 
 
-def mooring_file(option: str, case_dir: Path) -> tuple[Path, Path | None]:
-    """The MoorDyn file, and the OpenFAST deck it came from (for the water depth), if any."""
-    path = resolve(option, case_dir)
-    if path.suffix == ".fst":
-        return DeckFile(path).file("MooringFile"), path
-    return path, None
-
-
 class Lumped:
     def __init__(self, ctx: BackendContext):
         case, opts = ctx.case, ctx.options
-        path, deck = mooring_file(opts["file"], ctx.case_dir)
-        if not path.is_file():
-            raise ctx.error("file", f"no such MoorDyn file {str(path)!r}")
-        md = read_moordyn(path)
+        source = mooring_source(ctx)
+        path, md, depth = source.path, source.file, source.depth
         self.file = md
-        depth = opts["depth"] or md.option("WtrDpth") or (DeckFile(deck).number("WtrDpth") if deck else None)
-        if depth is None:
-            raise ctx.error("depth", f"{path} gives no WtrDpth; set the water depth here")
-        self.bodies = self._point_bodies(md, ctx)
+        self.bodies = self._point_bodies(md, case.bodies, source.body)
         states = {b.name: BodyState(position=b.position.copy()) for b in case.bodies}
         points = []
         for p in md.points.values():
@@ -220,13 +196,9 @@ class Lumped:
         self._loads: dict[str, np.ndarray] = {}
 
     @staticmethod
-    def _point_bodies(md: MoorDynFile, ctx: BackendContext) -> dict[int, str]:
+    def _point_bodies(md: MoorDynFile, bodies: list, default: str) -> dict[int, str]:
         """Which body each moving point rides on."""
-        case = ctx.case
-        names = [b.name for b in case.bodies]
-        default = ctx.options["body"] or next((b.name for b in case.bodies if b.motion is None), names[0])
-        if default not in names:
-            raise ctx.error("body", f"no body named {default!r} (bodies: {', '.join(names)})")
+        names = [b.name for b in bodies]
         out = {}
         for p in md.points.values():
             if p.attachment in MOVING:

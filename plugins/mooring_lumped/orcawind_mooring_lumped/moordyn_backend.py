@@ -14,24 +14,12 @@ import numpy as np
 
 from orcawind.bodies import BodyState, cross
 from orcawind.errors import OrcawindError
-from orcawind.io.moordyn import read_moordyn
-from orcawind.io.openfast import DeckFile
 from orcawind.plugins import BackendContext
-from orcawind.schema import Option
 
-OPTIONS = {
-    "file": Option(
-        "string",
-        "rosco:IEA-15-240-RWT-UMaineSemi",
-        "MoorDyn input file (relative to the case), or `rosco:NAME` for the MooringFile of that OpenFAST deck",
-    ),
-    "body": Option(
-        "string", "", "the body Vessel and Coupled points ride on; default the first free body, else the first"
-    ),
-    "depth": Option(
-        "number", None, "water depth; default the file's WtrDpth, else the OpenFAST deck's", "m", positive=True
-    ),
-}
+from .source import OPTIONS as SOURCE_OPTIONS
+from .source import mooring_source
+
+OPTIONS = SOURCE_OPTIONS
 
 
 def standalone(text: str, depth: float, gravity: float, density: float) -> str:
@@ -60,26 +48,15 @@ def standalone(text: str, depth: float, gravity: float, density: float) -> str:
 
 class MoorDyn:
     def __init__(self, ctx: BackendContext):
-        from . import mooring_file
-
         try:
             import moordyn
         except ImportError:
             raise ctx.error("backend", "the `moordyn` backend needs the moordyn package: pip install moordyn") from None
         self._md = moordyn
-        case, opts = ctx.case, ctx.options
-        path, deck = mooring_file(opts["file"], ctx.case_dir)
-        if not path.is_file():
-            raise ctx.error("file", f"no such MoorDyn file {str(path)!r}")
-        md = read_moordyn(path)  # our reader: clear errors, and which points ride on which body
-        depth = opts["depth"] or md.option("WtrDpth") or (DeckFile(deck).number("WtrDpth") if deck else None)
-        if depth is None:
-            raise ctx.error("depth", f"{path} gives no WtrDpth; set the water depth here")
-        names = [b.name for b in case.bodies]
-        body = opts["body"] or next((b.name for b in case.bodies if b.motion is None), names[0])
-        if body not in names:
-            raise ctx.error("body", f"no body named {body!r} (bodies: {', '.join(names)})")
-        self.body = body
+        case = ctx.case
+        source = mooring_source(ctx)  # our reader first: clear errors, and which points ride on the body
+        path, md, depth = source.path, source.file, source.depth
+        self.body = source.body
         self.local = [np.array(p.position) for p in md.points.values() if p.attachment in ("vessel", "coupled")]
         if len(self.local) != len([p for p in md.points.values() if p.attachment != "fixed"]):
             raise ctx.error("file", "the moordyn backend couples Vessel/Coupled points only (no free or body points)")
