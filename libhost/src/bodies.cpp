@@ -30,9 +30,7 @@ Kinematics kinematics(const Vec6& q, const Vec6& qd) {
     return k;
 }
 
-void Body::equations(const Vec6& q, const Vec6& qd, const Kinematics& k, const Vec6& force, Mat6& mt,
-                     Vec6& f) const {
-    (void)q;
+void Body::equations(const Vec6& qd, const Kinematics& k, const Vec6& force, Mat6& mt, Vec6& f) const {
     Mat6 rotation = Mat6::Zero();
     rotation.topLeftCorner<3, 3>() = k.rotation;
     rotation.bottomRightCorner<3, 3>() = k.rotation;
@@ -127,8 +125,7 @@ void Bodies::evaluate(double t, const Eigen::VectorXd& q, const Eigen::VectorXd&
     for (std::size_t b = 0; b < bodies_.size(); ++b) {
         Mat6 mt;
         Vec6 f;
-        bodies_[b].equations(q.segment<6>(6 * b), qd.segment<6>(6 * b), kin_[b], Vec6(Eigen::Map<Vec6>(forces_ + 6 * b)),
-                             mt, f);
+        bodies_[b].equations(qd.segment<6>(6 * b), kin_[b], Vec6(Eigen::Map<Vec6>(forces_ + 6 * b)), mt, f);
         mt_.block<6, 6>(6 * b, 6 * b) = mt;
         f_.segment<6>(6 * b) = f;
     }

@@ -27,7 +27,7 @@ struct Body {
     Mat3 inertia;       // about the reference point, body frame
     Mat6 added;         // global, constant
     // (Mt, f) with Mt qdd = f for the loads `force` about the reference point
-    void equations(const Vec6& q, const Vec6& qd, const Kinematics& k, const Vec6& force, Mat6& mt, Vec6& f) const;
+    void equations(const Vec6& qd, const Kinematics& k, const Vec6& force, Mat6& mt, Vec6& f) const;
 };
 
 class Bodies {

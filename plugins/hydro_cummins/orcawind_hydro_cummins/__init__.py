@@ -151,7 +151,7 @@ class Cummins:
             self._table = loads.table(self._grid, int(np.ceil((case.tmax + 2 * self.h) / self._grid)) + 1)
         except OrcawindError as exc:
             raise ctx.error("drift", str(exc)) from None
-        self._direct = loads
+        self._wave_loads = loads
         self._velocity_now = np.zeros(6)
         self._past = np.zeros(6)
         self._load = np.zeros(6)
@@ -220,7 +220,7 @@ class Cummins:
         i = int(round(k))
         if abs(k - i) < 1e-6 and i < len(self._table):
             return self._table[i]
-        return self._direct._direct(np.array([t]))[0]
+        return self._wave_loads.at_times(np.array([t]))[0]
 
     @staticmethod
     def _drift_mode(mode: str, hd: DeckFile, root: Path) -> tuple[str, Path | None]:

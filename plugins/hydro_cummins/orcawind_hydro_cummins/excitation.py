@@ -49,7 +49,7 @@ class WaveLoads:
         comb = _comb(self.waves.omega, grid)
         if comb is None:
             times = grid * np.arange(count)
-            return np.concatenate([self._direct(t) for t in np.array_split(times, max(1, count // 500))])
+            return np.concatenate([self.at_times(t) for t in np.array_split(times, max(1, count // 500))])
         n, k = comb
         d_omega = self.waves.omega[0] / k[0]
 
@@ -102,7 +102,8 @@ class WaveLoads:
             return np.zeros(1, int), np.zeros((1, 6), complex)
         return np.array(indices), np.array(values)
 
-    def _direct(self, times: np.ndarray) -> np.ndarray:
+    def at_times(self, times: np.ndarray) -> np.ndarray:
+        """(len(times), 7) summed directly: for times off the table's grid."""
         waves = self.waves
         phasors = np.exp(1j * np.outer(times, waves.omega)) * waves.complex_amplitudes()[None, :]
         out = np.zeros((len(times), 7))
