@@ -44,7 +44,8 @@ def parked(model, dt=0.005, **changes):
 
 def rna_bodies(m):
     """The RNA's rigid parts relative to the tower top: (mass, cm, inertia about the cm), as ElastoDyn's
-    masses (the rotor's spin inertia left out: it turns freely on its bearing)."""
+    masses. The rotor here has no controller: held at its prescribed speed, it turns with the nacelle,
+    so its spin inertia (blades, hub, generator) is part of the RNA's."""
     tilt, cone = np.radians(m.shaft_tilt_deg), np.radians(m.precone_deg)
     xs = np.array([np.cos(tilt), 0.0, np.sin(tilt)])
     apex = np.array([0.0, 0.0, m.twr2shft]) + m.overhang * xs
@@ -53,7 +54,9 @@ def rna_bodies(m):
     mb = m.num_blades * m.blade_mass
     e = m.blade_first_moment / m.blade_mass * np.sin(cone)
     jt = m.num_blades * m.blade_second_moment * (np.sin(cone) ** 2 + 0.5 * np.cos(cone) ** 2) - mb * e**2
+    spin = m.num_blades * m.blade_inertia + m.hub_inertia + m.generator_inertia
     return [
+        (0.0, np.zeros(3), spin * np.outer(xs, xs)),
         (m.yaw_bearing_mass, np.zeros(3), np.zeros((3, 3))),
         (m.nacelle_mass, cn, jn),
         (m.hub_mass, apex + m.hub_cm * xs, np.zeros((3, 3))),
@@ -66,8 +69,9 @@ def properties(m, h):
     return (np.interp(h / L, st[:, 0], st[:, i]) for i in (1, 2, 3))
 
 
-def rayleigh_ritz(m, g):
-    """Frequencies (Hz) of the four assumed modes, base fixed, with Gauss quadrature on the stations'
+def assumed_modes(m, g):
+    """The four assumed modes' mass and stiffness matrices, base fixed, and their momenta B (6 x 4: the
+    mass-weighted displacement and its moment about the base), with Gauss quadrature on the stations'
     piecewise-linear properties (not libfast's midpoint rule)."""
     L = m.tower_length
     xg, wg = np.polynomial.legendre.leggauss(8)
@@ -89,7 +93,13 @@ def rayleigh_ritz(m, g):
     slope = (c @ k) / L  # phi'(1) / L
     t = [np.eye(3)[axis[i]] * c[i].sum() for i in range(4)]
     rot = [np.array([0.0, slope[i], 0.0]) if axis[i] == 0 else np.array([-slope[i], 0.0, 0.0]) for i in range(4)]
-    M, K = np.zeros((4, 4)), np.zeros((4, 4))
+    M, K, B = np.zeros((4, 4)), np.zeros((4, 4)), np.zeros((6, 4))
+    for a in range(4):
+        u = np.outer(phi[a], np.eye(3)[axis[a]])  # displacement of the stations
+        B[:3, a] = (w * mu) @ u + sum(mb * (t[a] + np.cross(rot[a], cb)) for mb, cb, _ in bodies)
+        B[3:, a] = (w * mu) @ np.cross(np.outer(h, [0.0, 0.0, 1.0]), u) + sum(
+            mb * np.cross(cb + [0.0, 0.0, L], t[a] + np.cross(rot[a], cb)) + jb @ rot[a] for mb, cb, jb in bodies
+        )
     for a in range(4):
         for b in range(4):
             M[a, b] = sum(mb * (t[a] + np.cross(rot[a], cb)) @ (t[b] + np.cross(rot[b], cb)) + rot[a] @ jb @ rot[b]
@@ -99,6 +109,12 @@ def rayleigh_ritz(m, g):
                 M[a, b] += np.sum(w * mu * phi[a] * phi[b])
                 K[a, b] = np.sum(w * ei * d2[a] * d2[b]) - g * np.sum(w * above * d1[a] * d1[b])
             K[a, b] -= g * s_rna[2] * (rot[a] @ rot[b])
+    return M, K, B
+
+
+def rayleigh_ritz(m, g):
+    """Frequencies (Hz) of the four assumed modes, base fixed."""
+    M, K, _ = assumed_modes(m, g)
     return np.sort(np.sqrt(scipy.linalg.eigvals(K, M).real)) / (2 * np.pi)
 
 
@@ -162,7 +178,7 @@ def free_vibration(model, seconds=100.0, dt=0.005):
 
 def test_natural_frequencies(model):
     """Fixed base, parked: libfast's free vibration against the Rayleigh-Ritz eigen-analysis of the same
-    shapes and data (tolerance 1 %: quadrature and the integrator's period error), and the first modes
+    shapes and data (tolerance 1 %: quadrature and the integrator's period error), and all four modes
     against a 60-element beam with the same data (tolerance 5 %: the deck's shapes are not the exact
     fixed-base ones, so Rayleigh-Ritz sits above the beam)."""
     (xy, step) = free_vibration(model)
@@ -181,7 +197,26 @@ def test_natural_frequencies(model):
         assert value == pytest.approx(nearest, rel=0.01), name
     assert ours["FA1"] == pytest.approx(fa[0], rel=0.05)
     assert ours["SS1"] == pytest.approx(ss[0], rel=0.05)
-    assert ours["FA2"] == pytest.approx(fa[1], rel=0.05)  # SS2: the deck's shape is 30 % stiff for a fixed base
+    assert ours["FA2"] == pytest.approx(fa[1], rel=0.05)
+    assert ours["SS2"] == pytest.approx(ss[1], rel=0.05)  # the rotor's spin inertia turns with the top's roll
+
+
+def test_a_prescribed_rotor_on_the_flexible_tower_stays_steady():
+    """Held base, 10 m/s, rotor at a prescribed 5.69 rpm (no controller), all four tower modes, 40 s at two
+    sub-steps: the thrust stays within 2 % of the rigid tower's and the top's side-to-side motion within
+    0.2 m. Without the held rotor's spin inertia in the top's roll, SS2 ran away (thrust 7 MN at 0.02 s,
+    -68 MN at 0.005 s)."""
+    import orcawind
+
+    case_file = Path(__file__).resolve().parents[1] / "examples" / "iea15_fixed_steady" / "case.toml"
+    sets = ["simulation.tmax=40", "environment.wind.speed=10", "turbines.T1.rotor_speed=5.69", "turbines.T1.pitch=0"]
+    sets.append('output.channels=["RtAeroFxh", "YawBrTDyp"]')
+    rigid = orcawind.simulate(orcawind.load_case(case_file, sets))["RtAeroFxh"][-50:].mean()
+    for dt in (0.02, 0.005):
+        flexible = sets + ["turbines.T1.tower_flexible=true", f"simulation.dt_turbine={dt}"]
+        r = orcawind.simulate(orcawind.load_case(case_file, flexible))
+        assert np.abs(r["RtAeroFxh"][-50:] / rigid - 1.0).max() < 0.02, dt
+        assert np.abs(r["YawBrTDyp"]).max() < 0.2, dt
 
 
 def test_static_top_deflection(model):
@@ -243,3 +278,4 @@ def test_steady12_tower_base_moment():
               f"OpenFAST {stats['TTDspFA']['mean']:.3f} m")  # fmt: skip
         assert ours == pytest.approx(expected, rel=0.05)
         assert math.isfinite(ours)
+

@@ -48,7 +48,9 @@
  * (sum q_i p_i) x (g - a_base), and, unless the model sets
  * tower_inertial_loads 0, the inertial reaction of the elastic motion,
  * -sum p_i q_i'' (force) and -sum h_i q_i'' (moment about the base), p_i and
- * h_i being mode i's mass-weighted displacement and its moment. Left out:
+ * h_i being mode i's mass-weighted displacement and its moment. Without a
+ * controller the rotor turns at its prescribed speed with the nacelle, so
+ * its spin inertia is part of the RNA's in the tower modes. Left out:
  * Coriolis and centrifugal terms of the elastic motion in the rotating
  * base frame, and the tower's axial shortening. The tower-base loads with
  * gravity and inertia (TwrBs*t) are output channels.
@@ -80,7 +82,7 @@ extern "C" {
 /* cffi-begin */
 #define LF_VERSION_MAJOR 0
 #define LF_VERSION_MINOR 8
-#define LF_VERSION_PATCH 0
+#define LF_VERSION_PATCH 1
 
 #define LF_KIN_SIZE 24
 #define LF_LOADS_SIZE 6

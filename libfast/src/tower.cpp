@@ -32,10 +32,11 @@ Tower::Tower(const TurbineModel &m)
       modes_(m.tower_modes) {
     const double L = length_;
     // The RNA's rigid parts, relative to the tower top (ElastoDyn's masses and inertias). The rotor's
-    // inertia about the shaft spins freely on its bearing and is left out; its transverse inertia (the
-    // blades as lines on the coned pitch axes, axisymmetric for 3 blades) is kept.
+    // inertia about the shaft is added only while the rotor is held (hold_rotor); its transverse inertia
+    // (the blades as lines on the coned pitch axes, axisymmetric for 3 blades) is kept.
     const double ct = std::cos(m.shaft_tilt), st = std::sin(m.shaft_tilt);
     const Vec3 xs(ct, 0.0, st);
+    spin_ = (m.num_blades * m.blade_inertia + m.hub_inertia + m.generator_inertia) * xs * xs.transpose();
     const Vec3 apex = Vec3(0.0, 0.0, m.twr2shft) + m.overhang * xs;
     std::vector<Body> bodies;
     bodies.push_back({m.yaw_bearing_mass, Vec3::Zero(), Mat3::Zero()});
@@ -173,6 +174,18 @@ Tower::Tower(const TurbineModel &m)
             if (x >= 0.0 && x <= 1.0) shape(modes_[i], x, p, d1, d2);
             drag_shape_[n][i] = p;
         }
+}
+
+void Tower::hold_rotor(bool held) {
+    if (held == rotor_held_) return;
+    rotor_held_ = held;
+    const double sign = held ? 1.0 : -1.0;
+    for (int a = 0; a < 4; ++a) {
+        h_[a] += sign * spin_ * w_[a];
+        for (int b = 0; b < 4; ++b) mass_(a, b) += sign * w_[a].dot(spin_ * w_[b]);
+    }
+    inertia_cm_sum_ += sign * spin_;
+    inertia_base_ += sign * spin_;
 }
 
 Vec3 Tower::top_(const Vec4 &v) const {

@@ -58,6 +58,10 @@ class Tower {
     // the moment of the apparent weight (gravity less the base acceleration) of the deflected masses.
     void add_elastic_loads(const Kinematics &k, double *loads) const;
 
+    // A rotor turning at a prescribed speed (no controller) turns with the nacelle: its spin inertia
+    // joins the RNA's rigid inertia in the modes. Free on its bearing (a controller), it does not.
+    void hold_rotor(bool held);
+
     // Tower-base loads (TwrBs*t): the external loads (global frame, about the base) plus gravity and
     // inertia of the tower and RNA, rigid and elastic, in the tower-base frame.
     void base_loads(const Kinematics &k, const double *external, double *out) const;
@@ -80,10 +84,10 @@ class Tower {
     Vec3 slope_(const Vec4 &v) const;
     Vec4 forcing_(const Kinematics &k, const Forcing &f) const;
     Mat4 stiffness_(const Kinematics &k) const;  // elastic plus geometric, for the apparent gravity
-    void mask_(Mat4 &a, Vec4 &b) const;
-    Vec3 at_height_(double height, const Vec4 &coordinates) const;  // the modes' sum at a station           // inactive coordinates held at zero
+    void mask_(Mat4 &a, Vec4 &b) const;  // inactive coordinates held at zero
+    Vec3 at_height_(double height, const Vec4 &coordinates) const;  // the modes' sum at a station
 
-    bool active_ = false, inertial_loads_ = true;
+    bool active_ = false, inertial_loads_ = true, rotor_held_ = false;
     std::array<bool, 4> dof_{};
     double length_ = 0.0;
     Vec3 gravity_ = Vec3::Zero();  // global
@@ -99,6 +103,7 @@ class Tower {
     double total_mass_ = 0.0;
     Vec3 first_moment_ = Vec3::Zero();
     Mat3 inertia_base_ = Mat3::Zero();
+    Mat3 spin_ = Mat3::Zero();                       // the rotor's spin inertia J xs xs^T
     std::vector<std::array<double, 4>> drag_shape_;  // mode shapes at the aerodynamic tower nodes
     Vec4 q_ = Vec4::Zero(), qd_ = Vec4::Zero(), qdd_ = Vec4::Zero();
 };

@@ -12,11 +12,13 @@ constexpr double kPi = 3.14159265358979323846;
 Turbine::Turbine(const TurbineModel &model)
     : dt(model.time_step), model_(model), rotor_(model), drivetrain_(model), tower_(model), blades_(model) {
     tower_forcing_.drag = &rotor_.tower_forces();
+    tower_.hold_rotor(true);  // no controller: the rotor turns at the prescribed speed
 }
 
 void Turbine::set_controller(std::unique_ptr<Controller> controller, double dt_controller) {
     controller_ = std::move(controller);
     requested_controller_dt_ = dt_controller;
+    tower_.hold_rotor(controller_ == nullptr);
 }
 
 void Turbine::set_pitch_actuator(int kind, double parameter, double damping, double rate_limit) {
