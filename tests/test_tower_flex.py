@@ -278,4 +278,3 @@ def test_steady12_tower_base_moment():
               f"OpenFAST {stats['TTDspFA']['mean']:.3f} m")  # fmt: skip
         assert ours == pytest.approx(expected, rel=0.05)
         assert math.isfinite(ours)
-
