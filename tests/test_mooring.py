@@ -541,6 +541,52 @@ def test_tension_strain_table():
     assert abs(results[1] / results[0] - 1) < 1e-9
 
 
+def strain_catenary(span: float, height: float, length: float, w: float, table: np.ndarray) -> float:
+    """Fairlead tension of an elastic catenary whose strain follows a tension-strain table (linear past its
+    last point), grounded from the anchor on a rigid seabed (no friction) or lifted off it: the shape
+    integrated along the unstretched length from the anchor's horizontal tension H and vertical pull V."""
+    strain, tension = table
+    tail = (strain[-1] - strain[-2]) / (tension[-1] - tension[-2])
+
+    def strain_of(t):
+        return np.where(t <= tension[-1], np.interp(t, tension, strain), strain[-1] + (t - tension[-1]) * tail)
+
+    def ends(p):
+        h, v = 1e6 * p  # MN: fsolve's steps in round numbers
+        grounded = min(max(0.0, -v / w), length)
+        s = np.linspace(grounded, length, 200001)
+        vertical = w * (s - grounded) + max(v, 0.0)
+        t = np.hypot(h, vertical)
+        x = grounded * (1 + strain_of(h)) + np.trapezoid((1 + strain_of(t)) * h / t, s)
+        z = np.trapezoid((1 + strain_of(t)) * vertical / t, s)
+        return np.array([x - span, z - height]), t[-1]
+
+    p = fsolve(lambda p: ends(p)[0], [1.0, 0.0], xtol=1e-13)
+    assert np.abs(ends(p)[0]).max() < 1e-6
+    return ends(p)[1]
+
+
+@pytest.mark.parametrize("offset, segments", [(0.0, 100), (10.0, 50)], ids=["at-rest", "offset-10m"])
+def test_statics_with_a_softening_tension_strain_table(offset, segments):
+    """Line 1 of the simplified CTMS alone (651 m of chain, its softening table: EA to 2.94 MN, 1/650 of it
+    to 3 % strain, EA again beyond) from its anchor to the fairlead of the platform at rest (heave +0.43 m),
+    and 10 m downwind of it, where the line runs over both kinks of the table (2.95 MN at the anchor,
+    3.13 MN at the fairlead). Statics converges from the start shape to 1e-9 of the line's wet weight (it
+    cycled between the table's branches, the residual at 6e8 N) and the fairlead pulls with the tension
+    of the continuous catenary with the table's strain law to 3e-4 (50 segments at rest: 1 %, the
+    touchdown's discretisation)."""
+    table = np.loadtxt(Path(__file__).resolve().parents[1] / "examples" / "ctms" / "line1_tension_strain.dat").T
+    diameter, mass, length = 0.333, 685.0, 651.0
+    w = (mass - RHO * np.pi / 4 * diameter**2) * G
+    anchor, fairlead = np.array([-698.8, 0.0, -45.0]), np.array([-58.0 + offset, 0.0, -14.0 + 0.43])
+    points = [PointSpec(FIXED, tuple(anchor)), PointSpec(FIXED, tuple(fairlead))]
+    line = LineSpec(0, 1, segments, length, diameter, mass, 3.27e9, -1.0, 2.0, 0.82, 0.4, 0.27, *table)
+    system = LumpedSystem(Environment(G, RHO, 45.0), points, [line])
+    assert system.statics(1e-9 * w * length, 1000) <= 1e-9 * w * length
+    expected = strain_catenary(fairlead[0] - anchor[0], fairlead[2] - anchor[2], length, w, table)
+    assert abs(np.linalg.norm(system.line_end_forces(0)[1]) / expected - 1) < 3e-4
+
+
 def test_moordyn_line_type_with_a_tension_strain_file(tmp_path):
     """EA given as a file name in the line types: the reader takes the table (skipping its header) and
     MoorDyn's convention for EA (the last point's secant); a bad row names its file and line."""

@@ -56,8 +56,17 @@ void System::place_coupled(double f, double h, std::vector<Vec3>& x, std::vector
 
 double System::statics(double tolerance, int max_iterations) {
     // Pseudo-transient continuation (Kelley & Keyes 1998): Newton on F(x) = 0 with M / tau^2 added to
-    // the tangent stiffness, tau growing as the residual falls, so that slack and grounded lines
-    // (a singular K) still converge from the initial shape.
+    // the tangent stiffness, so that slack and grounded lines (a singular K) still converge from the
+    // initial shape. Each step is globalised on the potential energy E (F = -dE/dx, a current's drag
+    // held as a dead load over the step): M / tau^2 + K is positive definite while the segments pull,
+    // so the step goes downhill in E, and it is halved until E falls by Armijo's fraction of what its
+    // slope predicts. A whole step grows tau (2x, more as the residual falls), a halved one shrinks it.
+    // Why: on a softening tension-strain table's soft branch the tangent is the table's local slope
+    // (Line 1 of the CTMS: 1/650 of EA), so a step sized by it lands far up the stiff branch, and back;
+    // taking every step cycled. The residual is no merit: from the start shape it has to grow (the
+    // lines fall and stretch) while E falls.
+    constexpr double kArmijo = 1e-4, kRounding = 1e-12;  // E's rounding: this much of its terms' sum
+    constexpr int kHalvings = 40;
     in_statics_ = true;
     struct Leave {
         bool& flag;
@@ -68,11 +77,18 @@ double System::statics(double tolerance, int max_iterations) {
     for (Vec3& v : coupled_v0_) v.setZero();
     started_ = false;
     evaluation_time_ = time_;
-    double tau = 0.05, previous = -1;
+    // keep each node's move within a segment length's fraction: a guard for the first, far steps
+    double reach = 1.0;  // m
+    for (const Line& line : lines_) reach = std::max(reach, line.l0);
+    for (const Winch& winch : winches_) reach = std::max(reach, 0.1 * winch.length);
+    double tau = 0.05, previous = -1, magnitude = 0, trial_magnitude = 0;
     Eigen::VectorXd residual(3 * unknown_count());
+    std::vector<Vec3>& trial = scratch_x_;
+    trial = x_;
+    evaluate(x_, v_, loads_);
+    double energy = potential(x_, loads_, magnitude);
     iterations_ = 0;
     for (;;) {
-        evaluate(x_, v_, loads_);
         for (int u = 0; u < unknown_count(); ++u) residual.segment<3>(3 * u) = loads_.force[unknown_nodes_[u]];
         const double r = largest(residual);
         if (r <= tolerance) break;
@@ -81,25 +97,47 @@ double System::statics(double tolerance, int max_iterations) {
                     " iterations (tolerance " + std::to_string(tolerance) + " N)";
             throw std::runtime_error(error);
         }
-        if (previous > 0) tau = std::min(1e4, tau * std::sqrt(std::max(previous / r, 0.25)));
+        if (previous > 0) tau = std::min(1e4, tau * std::max(2.0, std::sqrt(previous / r)));  // a whole step
         previous = r;
+        ++iterations_;
         try {
             factorize(loads_, 1.0 / (tau * tau), 0.0, 1.0);
         } catch (const std::runtime_error&) {  // slack parts leave K singular: lean on the mass term
             tau *= 0.1;
             previous = -1;
-            ++iterations_;
             continue;
         }
         delta_ = solver_.solve(residual);
-        // keep each node's move within a segment length's fraction: a guard for the first, far steps
-        double reach = 1.0;  // m
-        for (const Line& line : lines_) reach = std::max(reach, line.l0);
-        for (const Winch& winch : winches_) reach = std::max(reach, 0.1 * winch.length);
-        const double scale = std::min(1.0, 0.25 * reach / std::max(largest(delta_), 1e-300));
-        for (int u = 0; u < unknown_count(); ++u) x_[unknown_nodes_[u]] += scale * delta_.segment<3>(3 * u);
-        ++iterations_;
-        if (!finite(x_)) throw std::runtime_error("statics diverged (non-finite node positions)");
+        delta_ *= std::min(1.0, 0.25 * reach / std::max(largest(delta_), 1e-300));
+        double slope = 0, drag = 0;  // dE/ds along the step, and the drag's share of -slope
+        for (int u = 0; u < unknown_count(); ++u) {
+            slope -= residual.segment<3>(3 * u).dot(delta_.segment<3>(3 * u));
+            drag += loads_.drag[unknown_nodes_[u]].dot(delta_.segment<3>(3 * u));
+        }
+        double step = 1.0;
+        bool accepted = false;
+        for (int halving = 0; slope < 0 && halving <= kHalvings; ++halving, step *= 0.5) {
+            for (int n : unknown_nodes_) trial[n] = x_[n] + step * delta_.segment<3>(3 * unknown_[n]);
+            evaluate(trial, v_, loads_);
+            const double e = potential(trial, loads_, trial_magnitude);
+            const double change = e - energy - step * drag;
+            if (change <= kArmijo * step * slope + kRounding * std::max(magnitude, trial_magnitude)) {
+                accepted = true;
+                energy = e, magnitude = trial_magnitude;
+                break;
+            }
+        }
+        if (!accepted) {  // an indefinite tangent, or no fall along the step: more pseudo-time damping
+            tau *= 0.1;
+            previous = -1;
+            evaluate(x_, v_, loads_);  // loads_ holds the last trial's
+            continue;
+        }
+        std::swap(x_, trial);  // a non-finite trial has no finite energy: never taken
+        if (step < 1) {        // a small tau's step goes as tau^2
+            tau *= std::sqrt(step);
+            previous = -1;
+        }
     }
     std::fill(a_.begin(), a_.end(), Vec3::Zero());
     evaluate(x_, v_, loads_);
@@ -347,28 +385,37 @@ void System::line_end_forces(int line, double* end_a, double* end_b) const {
 }
 
 void System::energy(double& kinetic, double& potential) const {
-    const Loads& loads = trial_loads_;
-    kinetic = 0, potential = 0;
-    for (int n : unknown_nodes_) kinetic += 0.5 * vt_[n].dot(loads.mass[n] * vt_[n]);
+    kinetic = 0;
+    for (int n : unknown_nodes_) kinetic += 0.5 * vt_[n].dot(trial_loads_.mass[n] * vt_[n]);
+    double magnitude;
+    potential = this->potential(xt_, trial_loads_, magnitude);
+}
+
+double System::potential(const std::vector<Vec3>& x, const Loads& loads, double& magnitude) const {
+    double total = 0;
+    magnitude = 0;
+    const auto add = [&](double term) { total += term, magnitude += std::abs(term); };
     const double rho = env_.water_density, g = env_.gravity;
     for (const Line& line : lines_) {
         const lm_line& s = line.spec;
         const double wet = (s.mass_per_length - rho * line.area) * g;
         for (int k = 0; k <= s.segments; ++k) {
             const double share = (k == 0 || k == s.segments) ? 0.5 * line.l0 : line.l0;
-            const Vec3& p = xt_[line.node(k)];
-            potential += wet * share * p.z();
+            const Vec3& p = x[line.node(k)];
+            add(wet * share * p.z());
             const double below = (seabed_height(p) - p.z()) * normal_.z(), soft = line.contact_softening;
             if (soft > 0 || below > 0) {  // the integral of the smoothed contact force over the depth
                 const double root = std::sqrt(below * below + soft * soft);
-                const double integral = soft > 0 ? 0.25 * (below * below + below * root + soft * soft * std::log((below + root) / soft)) : 0.5 * below * below;
-                potential += env_.seabed_stiffness * s.diameter * share * integral;
+                // below + root without cancelling far above the seabed (statics compares energies)
+                const double sum = below >= 0 ? below + root : soft * soft / (root - below);
+                const double integral = soft > 0 ? 0.25 * (below * sum + soft * soft * std::log(sum / soft)) : 0.5 * below * below;
+                add(env_.seabed_stiffness * s.diameter * share * integral);
             }
         }
         for (int k = 0; k < s.segments; ++k) {
             const auto [na, nb] = segments_[line.first_segment + k];
-            const double stretch = (xt_[nb] - xt_[na]).norm() - line.l0;
-            if (stretch > 0 && line.strain.empty()) potential += 0.5 * s.ea / line.l0 * stretch * stretch;
+            const double stretch = (x[nb] - x[na]).norm() - line.l0;
+            if (stretch > 0 && line.strain.empty()) add(0.5 * s.ea / line.l0 * stretch * stretch);
             if (stretch > 0 && !line.strain.empty()) {  // the table's tension integrated over the strain
                 const double e = stretch / line.l0;
                 double work = 0, previous = 0;
@@ -380,19 +427,19 @@ void System::energy(double& kinetic, double& potential) const {
                     }
                     previous = upto;
                 }
-                potential += work * line.l0;
+                add(work * line.l0);
             }
         }
     }
-    for (int p = 0; p < point_count(); ++p)
-        potential += (points_[p].mass - rho * points_[p].volume) * g * xt_[p].z();
+    for (int p = 0; p < point_count(); ++p) add((points_[p].mass - rho * points_[p].volume) * g * x[p].z());
     for (std::size_t w = 0; w < winches_.size(); ++w) {  // a constant tension's work, or the wire's strain
         const double length = loads.winch_length[w], unstretched = loads.winch_unstretched[w];
         if (winches_[w].mode == LM_WINCH_TENSION)
-            potential += winches_[w].value * length;
+            add(winches_[w].value * length);
         else if (length > unstretched)
-            potential += 0.5 * winches_[w].ea / unstretched * (length - unstretched) * (length - unstretched);
+            add(0.5 * winches_[w].ea / unstretched * (length - unstretched) * (length - unstretched));
     }
+    return total;
 }
 
 void System::point_state(int point, double* position, double* velocity) const {

@@ -31,6 +31,7 @@ void Loads::resize(std::size_t nodes, std::size_t segments) {
     mass.assign(nodes, Mat3::Zero());
     stiffness.assign(nodes, Mat3::Zero());
     damping.assign(nodes, Mat3::Zero());
+    drag.assign(nodes, Vec3::Zero());
     segment_stiffness.assign(segments, Mat3::Zero());
     segment_damping.assign(segments, Mat3::Zero());
     segment_slack_stiffness.assign(segments, Mat3::Zero());
@@ -297,6 +298,7 @@ void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Lo
         out.mass[n].setZero();
         out.stiffness[n].setZero();
         out.damping[n].setZero();
+        out.drag[n].setZero();
     }
     for (const Line& line : lines_) {
         const lm_line& s = line.spec;
@@ -338,9 +340,11 @@ void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Lo
             const Mat3 qq = q * q.transpose();
             const Mat3 mass = s.mass_per_length * share * Mat3::Identity() +
                               rho * line.area * share * (s.ca * (Mat3::Identity() - qq) + s.ca_axial * qq);
-            Vec3 force(0, 0, -wet_weight * share);
             const Vec3 flow = waves ? Vec3(current + flow_velocity_[n]) : current;
-            add_drag(flow - v[n], q, transverse * share, axial * share, force, out.damping[n]);
+            Vec3 drag = Vec3::Zero();
+            add_drag(flow - v[n], q, transverse * share, axial * share, drag, out.damping[n]);
+            out.drag[n] += drag;
+            Vec3 force = drag + Vec3(0, 0, -wet_weight * share);
             if (waves) {  // Froude-Krylov and added mass of the accelerating water, across and along
                 const Vec3 a = flow_acceleration_[n];
                 const Vec3 along = a.dot(q) * q;
@@ -367,7 +371,9 @@ void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Lo
         const Vec3 relative = (waves ? Vec3(current + flow_velocity_[p]) : current) - v[p];
         if (waves) out.force[p] += rho * pt.volume * (1 + pt.added_mass) * flow_acceleration_[p];
         const double drag = 0.5 * rho * pt.drag_area;
-        out.force[p] += drag * relative.norm() * relative;
+        const Vec3 pull = drag * relative.norm() * relative;
+        out.drag[p] += pull;
+        out.force[p] += pull;
         out.damping[p] += drag * 2.0 * relative.norm() * Mat3::Identity();
     }
     // winch wires: F_i = -T dL/dx_i over the path, L the wire's geometric length
@@ -421,7 +427,9 @@ void System::add_seabed(const Vec3& x, const Vec3& v, const Vec3& q, double area
     const double below = (seabed_height(x) - x.z()) * normal_.z();  // distance under the plane
     if (!(soft > 0 || below > 0)) return;
     const double root = std::sqrt(below * below + soft * soft);
-    const double depth = 0.5 * (below + root), slope = 0.5 * (1 + below / root);
+    // 0.5 (below + root), without cancelling far above the plane (as the energy's integral of it)
+    const double depth = below >= 0 ? 0.5 * (below + root) : 0.5 * soft * soft / (root - below);
+    const double slope = 0.5 * (1 + below / root);
     const double curvature = 0.5 * soft * soft / (root * root * root);  // d slope / d below
     const double vn = v.dot(normal_);
     const Mat3 nn = normal_ * normal_.transpose();

@@ -32,7 +32,8 @@ struct Line {
         std::size_t k = 1;
         while (k + 1 < strain.size() && strain[k] < e) ++k;
         const double slope = (tension[k] - tension[k - 1]) / (strain[k] - strain[k - 1]);
-        return {std::max(0.0, tension[k - 1] + slope * (e - strain[k - 1])), slope};
+        const double t = tension[k - 1] + slope * (e - strain[k - 1]);
+        return {std::max(0.0, t), t > 0 ? slope : 0.0};  // where the table gives no pull, no stiffness
     }
 
     int node(int k) const {
@@ -52,6 +53,7 @@ struct Loads {
     std::vector<Mat3> mass;       // per node, with added mass
     std::vector<Mat3> stiffness;  // per node: seabed (segments apart)
     std::vector<Mat3> damping;    // per node: drag, seabed
+    std::vector<Vec3> drag;       // per node: the drag in `force`, the one load with no potential (statics)
     std::vector<Mat3> segment_stiffness, segment_damping;
     std::vector<Mat3> segment_slack_stiffness;  // EA / l0 t t^T of a slack segment (its taut branch)
     std::vector<double> tension;  // per segment, elastic + internal damping
@@ -104,6 +106,9 @@ public:
 
 private:
     void evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Loads& out) const;
+    // Potential energy at x (loads: evaluated at x, for the winches), and the sum of its terms' magnitudes
+    // (what its rounding error scales with)
+    double potential(const std::vector<Vec3>& x, const Loads& loads, double& magnitude) const;
     void build_pattern();
     // J = mass_weight M + damping_weight C + stiffness_weight K over the unknowns, factorized
     // taut: slack segments count with their taut stiffness, which a time step's Newton iterations need
@@ -154,7 +159,7 @@ private:
     // committed state and the step's result
     std::vector<Vec3> x_, v_, a_;
     std::vector<Vec3> xt_, vt_, at_;
-    std::vector<Vec3> scratch_x_, scratch_v_, scratch_a_;  // the explicit scheme's midpoint
+    std::vector<Vec3> scratch_x_, scratch_v_, scratch_a_;  // the explicit scheme's midpoint; statics' trial
     std::vector<Vec3> coupled_x0_, coupled_v0_, coupled_x1_, coupled_v1_;
     std::vector<Vec3> inertia_n_, force_n_;  // M a and F at the committed state (generalized-alpha)
     std::vector<Vec3> piece_x_, piece_v_, piece_a_, piece_inertia_, piece_force_;  // a split step's start
