@@ -49,32 +49,11 @@ def coupled_positions(mooring, states) -> np.ndarray:
     return np.array(rows)
 
 
-def settle_simplified(sim: Simulation) -> None:
-    """The lumped backend's statics does not converge with Line 1's softening tension-strain law (see
-    README.md, Known problems). Relax the lines in time instead, the platform held at its initial pose
-    (60 s of 2 ms implicit steps, from the lines' start shapes), then polish with statics, which
-    converges from there; the run then starts from that equilibrium as the full model starts from its own."""
-    from orcawind_mooring_lumped.native import EXPLICIT, IMPLICIT
-
-    mooring = mooring_of(sim)
-    x = coupled_positions(mooring, sim.states(0.0))
-    mooring.system.set_scheme(IMPLICIT, 0.8, 1e-6)
-    mooring.system.set_coupled(x, np.zeros_like(x))
-    for _ in range(30000):
-        mooring.system.step(0.002, commit=True)
-    mooring.system.statics(1e-9 * mooring.weight, 1000)
-    mooring.system.set_scheme(EXPLICIT, mooring.file.option("dtM", 1e-3), 1e-6)
-
-
 def run(name: str, runs: Path, tmax: float | None) -> float:
     overrides = [f"simulation.tmax={tmax}"] if tmax else []
-    if name == "simplified":
-        overrides.append("mooring.statics=false")  # settle_simplified does it
     case = orcawind.load_case(HERE / CASES[name], overrides)
     start = time.perf_counter()
     sim = Simulation(case)
-    if name == "simplified":
-        settle_simplified(sim)
     print(f"{name}: {case.tmax:g} s simulated ...", flush=True)
     sim.run(runs / f"ctms_{name}.mcap")
     wall = time.perf_counter() - start
