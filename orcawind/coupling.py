@@ -127,7 +127,7 @@ class Simulation:
         free = []
         for b in self._free:
             added = np.zeros((6, 6))
-            for _, backend in self.body_backends:
+            for _, backend in self.body_backends + self.turbines:
                 if hasattr(backend, "added_mass"):
                     added = added + backend.added_mass().get(b.name, 0.0)
             free.append(FreeBody(b.name, b.position, b.mass, added))
@@ -177,8 +177,13 @@ class Simulation:
         return k, c
 
     def _hold_turbine_loads(self) -> None:
+        """The turbines' loads and, balanced with the bodies' inertia, their structures' reactions."""
         for i, body in enumerate(self._free):
             self._held[i] = sum((b.loads().get(body.name, np.zeros(6)) for _, b in self.turbines), np.zeros(6))
+            self.system.reactions[i] = sum(
+                (b.reactions().get(body.name, np.zeros(6)) for _, b in self.turbines if hasattr(b, "reactions")),
+                np.zeros(6),
+            )
 
     def _sample(self, t: float, states: dict[str, BodyState]) -> tuple[list[str], list[str], list[float]]:
         names, units = ["Time"], ["s"]
@@ -257,6 +262,9 @@ class Simulation:
         states = self.states(t)
         for _, backend in self.body_backends:
             backend.advance(t, states)
+        for _, backend in self.turbines:
+            if hasattr(backend, "correct"):
+                backend.correct(states)
         self._n, self._t = n, t
         return states
 

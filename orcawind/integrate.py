@@ -60,6 +60,7 @@ class BodySystem:
         self.position, self.rotation = np.zeros((n, 3)), np.zeros((n, 3, 3))
         self.velocity, self.angular_velocity, self.angular_acceleration = (np.zeros((n, 3)) for _ in range(3))
         self.forces = np.zeros((n, 6))
+        self.reactions = np.zeros((n, 6))  # held over a step, balanced with the inertia (lh_bind_reactions)
         origin = np.concatenate([b.origin for b in bodies]).astype(float)
         mass = np.array([b.mass.mass for b in bodies], float)
         cm = np.concatenate([b.mass.cm for b in bodies]).astype(float)
@@ -73,6 +74,7 @@ class BodySystem:
         arrays = (self.q, self.qd, self.qdd, self.position, self.rotation, self.velocity)
         arrays += (self.angular_velocity, self.angular_acceleration, self.forces)
         self.check(lib.lh_bind(self._handle, *(self._pointer(a) for a in arrays)))
+        self.check(lib.lh_bind_reactions(self._handle, self._pointer(self.reactions)))
         self.check(lib.lh_place(self._handle))  # the states of (q0, qd0), before any loads
 
     def _pointer(self, array: np.ndarray):
@@ -130,6 +132,7 @@ class BodySystem:
         "angular_velocity",
         "angular_acceleration",
         "forces",
+        "reactions",
     )
 
     def arrays(self) -> dict[str, np.ndarray]:
@@ -139,6 +142,8 @@ class BodySystem:
     def set_arrays(self, saved: dict[str, np.ndarray]) -> None:
         for name in self.ARRAYS:
             target = getattr(self, name)
+            if name not in saved:
+                raise OrcawindError(f"free bodies: the checkpoint holds no {name} (an older orcawind wrote it)")
             if saved[name].shape != target.shape:
                 raise OrcawindError(
                     f"free bodies: a saved {name} of shape {saved[name].shape}, expected {target.shape}"

@@ -73,10 +73,12 @@ class Turbine:
         self.kinematics[3:12] = np.eye(3).ravel()
         self.loads = np.zeros(LOADS_SIZE)
         self.mean_loads = np.zeros(LOADS_SIZE)
+        self.reaction = np.zeros(LOADS_SIZE)
         self.outputs = np.zeros(len(self.channels))
         self._check(lib.lf_bind_kinematics(self._h, ffi.cast("double *", ffi.from_buffer(self.kinematics))))
         self._check(lib.lf_bind_loads(self._h, ffi.cast("double *", ffi.from_buffer(self.loads))))
         self._check(lib.lf_bind_mean_loads(self._h, ffi.cast("double *", ffi.from_buffer(self.mean_loads))))
+        self._check(lib.lf_bind_reaction(self._h, ffi.cast("double *", ffi.from_buffer(self.reaction))))
         self._check(
             lib.lf_bind_outputs(self._h, ffi.cast("double *", ffi.from_buffer(self.outputs)), len(self.outputs))
         )
@@ -203,6 +205,17 @@ class Turbine:
     @property
     def time(self) -> float:
         return self._lib.lf_time(self._h)
+
+    def load_sensitivity(self, span: float) -> np.ndarray:
+        """lf_load_sensitivity: the tower's inertial reaction's 6x6 change with a step's target acceleration."""
+        out = np.zeros((6, 6))
+        ptr = self._ffi.cast("double *", self._ffi.from_buffer(out))
+        self._check(self._lib.lf_load_sensitivity(self._h, span, ptr))
+        return out
+
+    def correct(self) -> None:
+        """lf_correct: the kinematics array now holds the host's solved end state."""
+        self._run(self._lib.lf_correct(self._h))
 
     def output(self, name: str) -> float:
         return float(self.outputs[self.channels.index(name)])

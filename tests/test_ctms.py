@@ -197,7 +197,7 @@ def test_simplified_line1_law_is_fig14():
 
 
 def test_the_implicit_scheme_splits_the_steps_where_the_clump_lifts_off():
-    """The full CTMS in its storm: the implicit step alone stops where Newton fails (about 11 s);
+    """The full CTMS in its storm: the implicit step alone (max_pieces 1) stops where Newton fails (about 11 s);
     split into pieces there (max_pieces) it runs on and agrees with the explicit reference."""
     import orcawind
     from orcawind.errors import OrcawindError
@@ -205,7 +205,7 @@ def test_the_implicit_scheme_splits_the_steps_where_the_clump_lifts_off():
     case = EXAMPLE / "ctms_full.toml"
     common = ["simulation.tmax=30", "output.channels=[]"]
     with pytest.raises(OrcawindError, match="max_pieces"):
-        orcawind.simulate(orcawind.load_case(case, [*common, "mooring.scheme=implicit"]))
+        orcawind.simulate(orcawind.load_case(case, [*common, "mooring.scheme=implicit", "mooring.max_pieces=1"]))
     split = orcawind.simulate(orcawind.load_case(case, [*common, "mooring.scheme=implicit", "mooring.max_pieces=64"]))
     reference = orcawind.simulate(orcawind.load_case(case, common))  # the example's explicit scheme
     for channel in ("PtfmSurge", "PtfmPitch", "FAIRTEN1", "FAIRTEN2"):

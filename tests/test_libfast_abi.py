@@ -245,3 +245,20 @@ def test_a_wind_field_with_a_hole_stops_the_step_with_a_status(text):
         for k in range(1, 41):
             t.step(0.1 * k)
     assert failure.value.status == 7  # LF_ERR_NUMERIC
+
+
+def test_implicit_tower_coupling_calls_refuse_misuse(abi, text):
+    """lf_correct before lf_start, lf_load_sensitivity without a matrix or with a step that is not
+    positive: a status and a message. A rigid tower has no sensitivity."""
+    ffi, lib = abi
+    t = Turbine(text)
+    fixed_kinematics(t, 15.0)
+    with pytest.raises(LibfastError, match="lf_start") as exc:
+        t.correct()
+    assert exc.value.status == lib.LF_ERR_STATE
+    for span in (0.0, -0.2, math.nan):
+        with pytest.raises(LibfastError, match="must be > 0"):
+            t.load_sensitivity(span)
+    h = raw_turbine(abi, text)
+    assert lib.lf_load_sensitivity(h, 0.2, ffi.NULL) == lib.LF_ERR_NULL
+    assert not t.load_sensitivity(0.2).any()  # the model's tower is rigid

@@ -5,6 +5,7 @@ import pytest
 from orcawind_mooring_lumped.native import FIXED, Environment, LineSpec, LumpedSystem, MooringError, PointSpec, _load
 
 from orcawind.bodies import MassProperties
+from orcawind.errors import OrcawindError
 from orcawind.integrate import BodySystem, FreeBody, _host
 
 
@@ -64,3 +65,22 @@ def test_a_failing_load_callback_surfaces_as_the_python_error():
 
     with pytest.raises(ValueError, match="the loads broke"):
         GeneralizedAlpha().start(system, 0.0, broken)
+
+
+def test_libhost_reactions_are_forces_balanced_with_the_inertia():
+    """A held reaction accelerates a free body as a force does (Newton's second law at the start); a null
+    or non-finite reactions array is refused with its name."""
+    from orcawind.integrate import GeneralizedAlpha
+
+    ffi, lib = _host()
+    body = FreeBody("b", np.zeros(3), MassProperties(2e3, np.zeros(3), np.eye(3) * 5e3), np.zeros((6, 6)))
+    system = BodySystem([body], np.zeros(6), np.zeros(6))
+    system.reactions[0] = [4e3, 0.0, -2e3, 0.0, 1e4, 0.0]
+    GeneralizedAlpha().start(system, 0.0, lambda t, states: [np.zeros(6)])
+    assert system.qdd[:3] == pytest.approx([2.0, 0.0, -1.0], rel=1e-12)
+    assert system.qdd[4] == pytest.approx(2.0, rel=1e-12)
+    assert lib.lh_bind_reactions(system._handle, ffi.NULL) != 0
+    assert "reactions" in ffi.string(lib.lh_last_error(system._handle)).decode()
+    system.reactions[0, 1] = np.nan
+    with pytest.raises(OrcawindError, match="non-finite reactions"):
+        GeneralizedAlpha().start(system, 0.0, lambda t, states: [np.zeros(6)])

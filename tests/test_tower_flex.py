@@ -278,3 +278,82 @@ def test_steady12_tower_base_moment():
               f"OpenFAST {stats['TTDspFA']['mean']:.3f} m")  # fmt: skip
         assert ours == pytest.approx(expected, rel=0.05)
         assert math.isfinite(ours)
+
+
+PARKED_FLOATING = """
+[simulation]
+tmax = 60.0
+[environment.wind]
+kind = "steady"
+speed = 0.0
+reference_height = 150.0
+[environment.waves]
+kind = "still"
+[[bodies]]
+name = "platform"
+dynamics = "free"
+structure = "rosco:IEA-15-240-RWT-UMaineSemi"
+initial_velocity = [0.0, 0.0, 0.0, 0.0, 0.5, 0.0]  # a pitch kick
+[bodies.hydro]
+backend = "cummins"
+[mooring]
+backend = "lumped"
+[[turbines]]
+name = "T1"
+body = "platform"
+model = "rosco:IEA-15-240-RWT-UMaineSemi"
+rotor_speed = 0.0
+pitch = 90.0
+tower_flexible = true
+[output]
+channels = ["YawBrTDxp"]
+"""
+
+
+def test_the_floating_tower_mode_takes_the_platform_along(model, tmp_path):
+    """Parked on the free floating VolturnUS-S, still air and water, a pitch kick: with the tower's inertial
+    reaction coupled implicitly (the default), the fore-aft mode's frequency against an eigen-analysis of
+    the platform's rigid mass and infinite-frequency added mass coupled to FA1 and FA2 through their
+    momenta (this file's quadrature): within 2 % at a 0.1 s host step; at the default 0.2 s within 4 % (the
+    host's period error at 11 steps a period, about (omega h)^2 / 12 = 3 %), and not growing. libfast's
+    load sensitivity over one sub-step against B M^-1 B^T of the same quadrature within 1 %. Without the
+    reaction the tower vibrates as on a fixed base, 30 % lower."""
+    import orcawind
+    from orcawind.coupling import Simulation
+
+    case_file = tmp_path / "parked.toml"
+    case_file.write_text(PARKED_FLOATING)
+    peaks, late = {}, 0.0
+    for inertial, dt in ((True, 0.2), (True, 0.1), (False, 0.2)):
+        sets = [f"turbines.T1.tower_inertial_loads={str(inertial).lower()}", f"simulation.dt_global={dt}"]
+        x = orcawind.simulate(orcawind.load_case(case_file, sets))["YawBrTDxp"]
+        peaks[inertial, dt] = spectral_peak(x, dt, 0.3, 0.8)
+        if inertial and dt == 0.2:
+            late = np.abs(x[-50:]).max() / np.abs(x[:100]).max()
+    sim = Simulation(orcawind.load_case(case_file))
+    turbine = sim.turbines[0][1]
+    M, K, B = assumed_modes(model, model.gravity)
+    relief = B @ np.linalg.solve(M, B.T)
+    ours = turbine.lib.load_sensitivity(0.02)
+    assert np.abs(ours - relief).max() <= 0.01 * np.abs(relief).max()
+
+    body = sim.system.bodies[0]
+    mp = body.mass
+    skew = np.array([[0.0, -mp.cm[2], mp.cm[1]], [mp.cm[2], 0.0, -mp.cm[0]], [-mp.cm[1], mp.cm[0], 0.0]])
+    rigid = np.block([[mp.mass * np.eye(3), -mp.mass * skew], [mp.mass * skew, mp.about(np.zeros(3))]])
+    hydro = body.added_mass - turbine.added_mass()[turbine.body]  # A_inf alone
+    x, y, z = turbine.position
+    lever = np.block([[np.eye(3), np.zeros((3, 3))], [np.array([[0, -z, y], [z, 0, -x], [-y, x, 0]]), np.eye(3)]])
+    fa = [0, 1]
+    coupling = lever @ B[:, fa]
+    mass = np.block([[rigid + hydro, coupling], [coupling.T, M[np.ix_(fa, fa)]]])
+    stiffness = scipy.linalg.block_diag(np.zeros((6, 6)), K[np.ix_(fa, fa)])
+    eig = np.sqrt(np.abs(scipy.linalg.eigvals(stiffness, mass).real)) / (2 * np.pi)
+    expected = np.sort(eig[eig > 1e-3])[0]
+    print(f"floating FA1: {peaks[True, 0.1]:.4f} Hz at 0.1 s, {peaks[True, 0.2]:.4f} Hz at 0.2 s, "
+          f"eigen-analysis {expected:.4f} Hz, without the reaction {peaks[False, 0.2]:.4f} Hz; "
+          f"late/early amplitude {late:.2f}")  # fmt: skip
+    assert peaks[True, 0.1] == pytest.approx(expected, rel=0.02)
+    assert peaks[True, 0.2] == pytest.approx(expected, rel=0.04)
+    assert late < 1.0
+    assert peaks[False, 0.2] < 0.8 * expected

@@ -81,8 +81,8 @@ extern "C" {
 
 /* cffi-begin */
 #define LF_VERSION_MAJOR 0
-#define LF_VERSION_MINOR 8
-#define LF_VERSION_PATCH 1
+#define LF_VERSION_MINOR 9
+#define LF_VERSION_PATCH 0
 
 #define LF_KIN_SIZE 24
 #define LF_LOADS_SIZE 6
@@ -216,11 +216,16 @@ int lf_set_pitch_actuator(lf_turbine *t, int kind, double parameter, double damp
  * next lf_start/lf_step); loads: LF_LOADS_SIZE doubles (output, at the
  * terminal sub-step); outputs: lf_output_count() doubles (output).
  * mean_loads is optional: LF_LOADS_SIZE doubles, the loads averaged over
- * the sub-steps of the last lf_step. */
+ * the sub-steps of the last lf_step (all but the flexible tower's inertial
+ * reaction, which is the terminal sub-step's: see lf_correct). */
 int lf_bind_kinematics(lf_turbine *t, const double *kinematics);
 int lf_bind_loads(lf_turbine *t, double *loads);
 int lf_bind_outputs(lf_turbine *t, double *outputs, int n);
 int lf_bind_mean_loads(lf_turbine *t, double *mean_loads);
+/* Optional: LF_LOADS_SIZE doubles, the flexible tower's inertial reaction
+ * at the end of the last lf_step or lf_correct (global frame, about the
+ * tower base), which loads and mean_loads include. */
+int lf_bind_reaction(lf_turbine *t, double *reaction);
 
 /* Number of output channels, their names and units (OpenFAST's). Name and
  * unit are NULL for an index out of range. */
@@ -240,6 +245,29 @@ int lf_start(lf_turbine *t, double t0);
  * accelerations), accelerations linearly, the orientation along the relative
  * rotation. */
 int lf_step(lf_turbine *t, double t_end);
+
+/* Optional, for a host that solves its body implicitly with the flexible
+ * tower's inertial reaction (tower_inertial_loads 1). Fed back a step late,
+ * that reaction acts on a floating body as a negative added mass of about
+ * the RNA's size, and the coupling diverges at the steps a platform solver
+ * takes. Instead, per host step of length h:
+ *   1. lf_step towards a predicted target;
+ *   2. the host solves its body with the reaction (lf_bind_reaction) less
+ *      S a_target, balanced with its inertia, and with -S added to its
+ *      mass matrix, S from lf_load_sensitivity(h) (the
+ *      tower-base frame at rest: the reaction about the base, from the
+ *      base's acceleration [a; alpha] at the end of the step; row-major
+ *      6x6; zeros for a rigid tower or tower_inertial_loads 0);
+ *   3. lf_correct with the solved end state in the bound kinematics array:
+ *      libfast moves the tower's modes to where that state would have
+ *      taken them (they are linear in the base acceleration) and starts the
+ *      next step from it.
+ * The mean loads (lf_bind_mean_loads) hold that reaction at the terminal
+ * sub-step, not its mean, for this balance at the end of the step.
+ * lf_correct is refused before lf_start; call lf_save_state after it, not
+ * between lf_step and lf_correct. */
+int lf_load_sensitivity(lf_turbine *t, double span, double *matrix);
+int lf_correct(lf_turbine *t);
 
 /* End the run: the controller's last call (status -1). lf_step after it
  * is refused; lf_destroy calls it if it was not called. */

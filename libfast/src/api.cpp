@@ -51,6 +51,7 @@ struct lf_turbine {
     double *loads = nullptr;
     double *outputs = nullptr;
     double *mean_loads = nullptr;
+    double *reaction = nullptr;
     std::string error;
     std::uint64_t fingerprint = 0;  // of the model text: a saved state belongs to one model
 
@@ -125,6 +126,8 @@ void publish(lf_turbine *t) {
     std::memcpy(t->loads, tb.loads(), LF_LOADS_SIZE * sizeof(double));
     std::memcpy(t->outputs, tb.channels(), lf::kChannelCount * sizeof(double));
     if (t->mean_loads) std::memcpy(t->mean_loads, tb.mean_loads(), LF_LOADS_SIZE * sizeof(double));
+    if (t->reaction)
+        for (int i = 0; i < LF_LOADS_SIZE; ++i) t->reaction[i] = tb.reaction()[i];
 }
 
 bool loads_finite(const lf_turbine *t) { return finite(t->turbine.loads(), LF_LOADS_SIZE); }
@@ -369,6 +372,14 @@ LF_EXPORT int lf_bind_mean_loads(lf_turbine *t, double *mean_loads) {
     LF_END(t)
 }
 
+LF_EXPORT int lf_bind_reaction(lf_turbine *t, double *reaction) {
+    LF_GUARD(t)
+    if (!reaction) return t->fail(LF_ERR_NULL, "lf_bind_reaction: null array");
+    t->reaction = reaction;
+    return t->ok();
+    LF_END(t)
+}
+
 LF_EXPORT int lf_output_count(const lf_turbine *t) { return t ? lf::kChannelCount : 0; }
 
 LF_EXPORT const char *lf_output_name(const lf_turbine *t, int i) {
@@ -444,6 +455,30 @@ LF_EXPORT int lf_step(lf_turbine *t, double t_end) {
     if (int s = t->turbine.step(target, std::max(t_end, now), error)) return t->fail(s, error);
     if (!loads_finite(t)) return t->fail(LF_ERR_NUMERIC, "lf_step: the loads are not finite");
     publish(t);
+    return t->ok();
+    LF_END(t)
+}
+
+LF_EXPORT int lf_correct(lf_turbine *t) {
+    LF_GUARD(t)
+    if (int s = check_bound(t, "lf_correct")) return s;
+    if (!t->turbine.running()) return t->fail(LF_ERR_STATE, "lf_correct: call lf_start and lf_step first");
+    lf::Kinematics actual;
+    if (int s = read_kinematics(t, actual)) return s;
+    t->turbine.correct(actual);
+    publish(t);
+    return t->ok();
+    LF_END(t)
+}
+
+LF_EXPORT int lf_load_sensitivity(lf_turbine *t, double span, double *matrix) {
+    LF_GUARD(t)
+    if (!matrix) return t->fail(LF_ERR_NULL, "lf_load_sensitivity: null matrix");
+    if (!(span > 0.0) || !std::isfinite(span))
+        return t->fail(LF_ERR_ARGUMENT, "lf_load_sensitivity: the step must be > 0 s, got " + std::to_string(span));
+    const lf::Mat6 m = t->turbine.load_sensitivity(span);
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j) matrix[6 * i + j] = m(i, j);
     return t->ok();
     LF_END(t)
 }

@@ -174,6 +174,11 @@ Tower::Tower(const TurbineModel &m)
             if (x >= 0.0 && x <= 1.0) shape(modes_[i], x, p, d1, d2);
             drag_shape_[n][i] = p;
         }
+    update_momenta_();
+}
+
+void Tower::update_momenta_() {
+    for (int i = 0; i < 4; ++i) bt_.row(i) << p_[i].transpose(), h_[i].transpose();
 }
 
 void Tower::hold_rotor(bool held) {
@@ -186,6 +191,7 @@ void Tower::hold_rotor(bool held) {
     }
     inertia_cm_sum_ += sign * spin_;
     inertia_base_ += sign * spin_;
+    update_momenta_();
 }
 
 Vec3 Tower::top_(const Vec4 &v) const {
@@ -266,18 +272,61 @@ void Tower::start(const Kinematics &k, const Forcing &f) {
     qdd_ = a.partialPivLu().solve(b);
 }
 
-void Tower::step(double h, const Kinematics &k, const Forcing &f) {
+void Tower::step(double h, const Kinematics &k, const Forcing &f, double weight) {
     if (!active_ || !(h > 0.0)) return;
     // Newmark, beta = 1/4, gamma = 1/2 (trapezoidal in the accelerations).
     const double c0 = 4.0 / (h * h), c1 = 4.0 / h, c2 = 2.0 / h;
     Mat4 a = stiffness_(k) + c2 * damping_ + c0 * mass_;
     Vec4 b = forcing_(k, f) + mass_ * (c0 * q_ + c1 * qd_ + qdd_) + damping_ * (c2 * q_ + qd_);
     mask_(a, b);
-    const Vec4 q = a.partialPivLu().solve(b);
+    const Eigen::PartialPivLU<Mat4> lu(a);
+    const Vec4 q = lu.solve(b);
     const Vec4 qdd = c0 * (q - q_) - c1 * qd_ - qdd_;
     qd_ += 0.5 * h * (qdd_ + qdd);
     qdd_ = qdd;
     q_ = q;
+    propagate_(lu, h, weight, sq_, sqd_, sqdd_);
+}
+
+template <class Solver>
+void Tower::propagate_(const Solver &lu, double h, double weight, Mat46 &sq, Mat46 &sqd, Mat46 &sqdd) const {
+    const double c0 = 4.0 / (h * h), c1 = 4.0 / h, c2 = 2.0 / h;
+    Mat46 rhs = -weight * bt_ + mass_ * (c0 * sq + c1 * sqd + sqdd) + damping_ * (c2 * sq + sqd);
+    for (int i = 0; i < 4; ++i)
+        if (!dof_[i]) rhs.row(i).setZero();
+    const Mat46 next = lu.solve(rhs);
+    const Mat46 accel = c0 * (next - sq) - c1 * sqd - sqdd;
+    sqd += 0.5 * h * (sqdd + accel);
+    sqdd = accel;
+    sq = next;
+}
+
+void Tower::correct(const Vec6 &delta) {
+    if (!active_) return;
+    q_ += sq_ * delta;
+    qd_ += sqd_ * delta;
+    qdd_ += sqdd_ * delta;
+    begin_step();
+}
+
+Mat6 Tower::load_sensitivity(double span, int count) const {
+    if (!active_ || !inertial_loads_ || count < 1 || !(span > 0.0)) return Mat6::Zero();
+    const double h = span / count;
+    Mat4 a = stiffness_(Kinematics{}) + (2.0 / h) * damping_ + (4.0 / (h * h)) * mass_;
+    Vec4 unused = Vec4::Zero();
+    mask_(a, unused);
+    const Eigen::PartialPivLU<Mat4> lu(a);
+    Mat46 sq = Mat46::Zero(), sqd = Mat46::Zero(), sqdd = Mat46::Zero();
+    for (int i = 1; i <= count; ++i) propagate_(lu, h, double(i) / count, sq, sqd, sqdd);
+    return -bt_.transpose() * sqdd;  // -B q''
+}
+
+Vec6 Tower::inertial_reaction(const Kinematics &k) const {
+    Vec6 out = Vec6::Zero();
+    if (!active_ || !inertial_loads_) return out;
+    const Vec6 body = -bt_.transpose() * qdd_;
+    out << k.orientation * body.head<3>(), k.orientation * body.tail<3>();
+    return out;
 }
 
 void Tower::add_elastic_loads(const Kinematics &k, double *loads) const {

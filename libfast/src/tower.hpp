@@ -24,6 +24,9 @@ namespace lf {
 
 using Vec4 = Eigen::Matrix<double, 4, 1>;
 using Mat4 = Eigen::Matrix<double, 4, 4>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat46 = Eigen::Matrix<double, 4, 6>;
 
 class Tower {
   public:
@@ -40,8 +43,21 @@ class Tower {
 
     // At rest (q = q' = 0), the accelerations from the forcing at the start.
     void start(const Kinematics &k, const Forcing &f);
-    // Advance by h to the base motion k.
-    void step(double h, const Kinematics &k, const Forcing &f);
+    // Advance by h to the base motion k, whose acceleration [a; alpha] (tower-base frame) moves by
+    // `weight` times any change of the host step's target acceleration: the modes' sensitivity to that
+    // target is carried along (from zero at begin_step), for correct().
+    void step(double h, const Kinematics &k, const Forcing &f, double weight = 1.0);
+    void begin_step() { sq_.setZero(), sqd_.setZero(), sqdd_.setZero(); }
+    // The host's solution differs from the step's target by `delta` in base acceleration (tower-base
+    // frame): move the modes to where that target would have taken them, to first order.
+    void correct(const Vec6 &delta);
+    // How the inertial reaction at the end of a host step of `count` sub-steps from rest (force; moment
+    // about the base; tower-base frame) changes with its target base acceleration. A host that puts
+    // minus this into its mass matrix couples the tower implicitly.
+    Mat6 load_sensitivity(double span, int count) const;
+    // The inertial reaction of the elastic motion alone (global frame, about the base), which
+    // add_elastic_loads includes unless tower_inertial_loads is 0.
+    Vec6 inertial_reaction(const Kinematics &k) const;
 
     // Deflection of the tower axis at a height above the base, and its rate (tower-base frame).
     Vec3 displacement(double height) const;
@@ -85,6 +101,10 @@ class Tower {
     Vec4 forcing_(const Kinematics &k, const Forcing &f) const;
     Mat4 stiffness_(const Kinematics &k) const;  // elastic plus geometric, for the apparent gravity
     void mask_(Mat4 &a, Vec4 &b) const;  // inactive coordinates held at zero
+    void update_momenta_();                // bt_ from p_ and h_
+    // One Newmark sub-step of the sensitivities with the step's factorised matrix.
+    template <class Solver>
+    void propagate_(const Solver &lu, double h, double weight, Mat46 &sq, Mat46 &sqd, Mat46 &sqdd) const;
     Vec3 at_height_(double height, const Vec4 &coordinates) const;  // the modes' sum at a station
 
     bool active_ = false, inertial_loads_ = true, rotor_held_ = false;
@@ -104,6 +124,8 @@ class Tower {
     Vec3 first_moment_ = Vec3::Zero();
     Mat3 inertia_base_ = Mat3::Zero();
     Mat3 spin_ = Mat3::Zero();                       // the rotor's spin inertia J xs xs^T
+    Mat46 bt_ = Mat46::Zero();                       // B^T: rows [p_i; h_i], the forcing's gain on -[a; alpha]
+    Mat46 sq_ = Mat46::Zero(), sqd_ = Mat46::Zero(), sqdd_ = Mat46::Zero();  // d(q, q', q'')/d target
     std::vector<std::array<double, 4>> drag_shape_;  // mode shapes at the aerodynamic tower nodes
     Vec4 q_ = Vec4::Zero(), qd_ = Vec4::Zero(), qdd_ = Vec4::Zero();
 };

@@ -142,7 +142,7 @@ int Turbine::call_controller(int status, const Kinematics &k, std::string &error
     return LF_OK;
 }
 
-void Turbine::advance(const Kinematics &k, double h) {
+void Turbine::advance(const Kinematics &k, double h, double weight) {
     if (controller_) {
         for (int i = 0; i < model_.num_blades; ++i) inputs.pitch[i] = actuators_[i].step(h, io_.pitch_demand[i]);
         generator_torque_ = io_.generator_torque_demand;
@@ -155,7 +155,7 @@ void Turbine::advance(const Kinematics &k, double h) {
         inputs.azimuth = std::fmod(inputs.azimuth + inputs.omega * h, 2.0 * kPi);
         drivetrain_.reset(inputs.azimuth, inputs.omega);  // held at the prescribed speed: no spin rate
     }
-    tower_.step(h, k, tower_forcing_);
+    tower_.step(h, k, tower_forcing_, weight);
     blades_.step(h);
     time_ += h;
     evaluate(k, h);
@@ -185,6 +185,7 @@ int Turbine::start(const Kinematics &k, double t0, std::string &error) {
         evaluate(k, 0.0);
     }
     std::memcpy(mean_loads_, loads_, sizeof loads_);
+    reaction_ = tower_.inertial_reaction(k);
     tower_channels(k);
     blade_channels();
     running_ = true;
@@ -198,9 +199,11 @@ int Turbine::step(const Kinematics &target, double t_end, std::string &error) {
     if (count == 0) {  // same time, new kinematics: re-evaluate without advancing
         evaluate(target, 0.0);
         std::memcpy(mean_loads_, loads_, sizeof loads_);
+        reaction_ = tower_.inertial_reaction(target);
     } else {
         const double h = span / count;
         double mean[LF_LOADS_SIZE] = {0};
+        tower_.begin_step();
         for (int i = 1; i <= count; ++i) {
             if (controller_ && time_ >= next_call_ - 1e-6 * controller_dt_) {
                 const Kinematics now = i == 1 ? previous_ : interpolate(previous_, target, double(i - 1) / count, span);
@@ -208,9 +211,13 @@ int Turbine::step(const Kinematics &target, double t_end, std::string &error) {
                 next_call_ += controller_dt_;
             }
             const Kinematics k = i == count ? target : interpolate(previous_, target, double(i) / count, span);
-            advance(k, h);
-            for (int j = 0; j < LF_LOADS_SIZE; ++j) mean[j] += loads_[j] / count;
+            advance(k, h, double(i) / count);
+            const Vec6 reaction = tower_.inertial_reaction(k);
+            for (int j = 0; j < LF_LOADS_SIZE; ++j) mean[j] += (loads_[j] - reaction[j]) / count;
         }
+        // The tower's inertial reaction at the end, not its mean: an implicit host balances it there.
+        reaction_ = tower_.inertial_reaction(target);
+        for (int j = 0; j < LF_LOADS_SIZE; ++j) mean[j] += reaction_[j];
         time_ = t_end;  // exactly, whatever the rounding of the sub-steps
         std::memcpy(mean_loads_, mean, sizeof mean);
     }
@@ -218,6 +225,22 @@ int Turbine::step(const Kinematics &target, double t_end, std::string &error) {
     blade_channels();
     previous_ = target;
     return LF_OK;
+}
+
+void Turbine::correct(const Kinematics &actual) {
+    const Mat3 rt = previous_.orientation.transpose();
+    Vec6 delta;
+    delta << rt * (actual.acceleration - previous_.acceleration),
+        rt * (actual.angular_acceleration - previous_.angular_acceleration);
+    tower_.correct(delta);
+    previous_ = actual;
+    reaction_ = tower_.inertial_reaction(actual);
+    tower_channels(actual);
+}
+
+Mat6 Turbine::load_sensitivity(double span) const {
+    const int count = span > 1e-9 ? static_cast<int>(std::ceil(span / dt - 1e-9)) : 0;
+    return tower_.load_sensitivity(span, count);
 }
 
 int Turbine::end(std::string &error) {
@@ -287,6 +310,7 @@ int Turbine::restore(StateReader &r, size_t limit, std::string &error) {
     r.get(spin_momentum_rate_);
     get_kinematics(r, previous_);
     get_kinematics(r, start_);
+    reaction_ = tower_.inertial_reaction(previous_);
     double torque_demand = 0.0, pitch_demand[3] = {0, 0, 0};
     r.get(torque_demand), r.get(pitch_demand);
     log_.restore(r, limit);

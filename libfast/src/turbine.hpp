@@ -35,6 +35,11 @@ class Turbine {
     // Each returns an LF_ status; on failure `error` says why.
     int start(const Kinematics &k, double t0, std::string &error);
     int step(const Kinematics &target, double t_end, std::string &error);
+    // The host's solution at the end of the last step, which its target only predicted: correct the
+    // tower's modes for the difference and start the next step from it (lf_correct).
+    void correct(const Kinematics &actual);
+    // lf_load_sensitivity: the inertial reaction's change with a step's target base acceleration.
+    Mat6 load_sensitivity(double span) const;
     int end(std::string &error);
 
     // The whole evolving state, each component writing its own part (lf_save_state). restore reads it
@@ -48,6 +53,7 @@ class Turbine {
     bool running() const { return running_; }
     const double *loads() const { return loads_; }
     const double *mean_loads() const { return mean_loads_; }
+    const Vec6 &reaction() const { return reaction_; }  // the tower's, at the end of the last step
     const double *channels() const { return channels_; }
     const TurbineModel &model() const { return model_; }
 
@@ -56,7 +62,7 @@ class Turbine {
     void finish_loads(const Kinematics &k);    // loads_ from aero_loads_ and the tower state
     void tower_channels(const Kinematics &k);  // TwrBs*, YawBrTD*: at the end of a start or step
     void blade_channels();                     // OoPDefl1, IPDefl1, RootM*c1: the same
-    void advance(const Kinematics &k, double h);
+    void advance(const Kinematics &k, double h, double weight);
     int call_controller(int status, const Kinematics &k, std::string &error);
 
     TurbineModel model_;
@@ -79,6 +85,7 @@ class Turbine {
     double time_ = 0.0;
     bool running_ = false, ended_ = false;
     double loads_[LF_LOADS_SIZE] = {0}, mean_loads_[LF_LOADS_SIZE] = {0};
+    Vec6 reaction_ = Vec6::Zero();
     double channels_[kChannelCount] = {0};
 };
 

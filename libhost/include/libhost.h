@@ -46,6 +46,12 @@ const char* lh_last_error(const lh_bodies* bodies);
 int lh_bind(lh_bodies* bodies, double* q, double* qd, double* qdd, double* position, double* rotation,
             double* velocity, double* angular_velocity, double* angular_acceleration, double* forces);
 
+/* Optional: reactions (6 each, global, about the reference point) of structures a body carries
+ * whose motion another solver follows, such as a flexible tower's modes: held over a step (read at
+ * its start) and balanced with the bodies' inertia, so generalized-alpha weights them as the mass
+ * terms (alpha_m), not as the loads (alpha_f). */
+int lh_bind_reactions(lh_bodies* bodies, double* reactions);
+
 /* Fill the bound position, rotation, velocity and angular velocity from the bound q and qd (after
  * the caller set them: before the first start, or to restart from a new state). */
 int lh_place(lh_bodies* bodies);
@@ -69,7 +75,8 @@ int lh_step(lh_bodies* bodies, double t, double h, const double* stiffness, cons
 int lh_iterations(const lh_bodies* bodies);
 
 /* What generalized-alpha carries from one step to the next besides the bound q, qd, qdd: the mass
- * matrix and the loads of the last evaluated state (force averaging) and whether lh_start ran.
+ * matrix, the loads and the reactions of the last evaluated state (force averaging) and whether
+ * lh_start ran.
  * lh_state_size gives the number of doubles; lh_save_state writes them, lh_restore_state reads them
  * back (the caller restores its bound arrays itself). A wrong size is LH_ERR_ARGUMENT. */
 int lh_state_size(const lh_bodies* bodies);

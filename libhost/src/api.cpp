@@ -57,6 +57,13 @@ LH_EXPORT int lh_bind(lh_bodies* bodies, double* q, double* qd, double* qdd, dou
     });
 }
 
+LH_EXPORT int lh_bind_reactions(lh_bodies* bodies, double* reactions) {
+    return guarded(bodies, [&](host::Bodies& b) {
+        if (!reactions) throw std::invalid_argument("lh_bind_reactions: null array");
+        b.bind_reactions(reactions);
+    });
+}
+
 LH_EXPORT int lh_place(lh_bodies* bodies) {
     return guarded(bodies, [&](host::Bodies& b) { b.place_bound(); });
 }

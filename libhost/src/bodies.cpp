@@ -71,7 +71,7 @@ Bodies::Bodies(int count, const double* origin, const double* mass, const double
     kin_.resize(count);
     for (Eigen::MatrixXd* m : {&mt_, &mt0_, &jacobian_}) m->setZero(n_, n_);
     for (Eigen::VectorXd* v : {&f_, &f0_, &q0_, &qd0_, &a0_, &a_, &q_trial_, &qd_trial_, &q_known_, &qd_known_,
-                               &history_, &delta_, &work_})
+                               &history_, &delta_, &work_, &r_, &r0_})
         v->setZero(n_);
     lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(n_);
     set_scheme(0.8, 1e-4, 20);
@@ -137,20 +137,27 @@ void Bodies::write_angular_acceleration(const Eigen::VectorXd& qd, const Eigen::
             kin_[b].rates * qdd.segment<3>(6 * b + 3) + kin_[b].rates_dot * qd.segment<3>(6 * b + 3);
 }
 
+void Bodies::read_reactions() {
+    if (reactions_) r_ = Eigen::Map<const Eigen::VectorXd>(reactions_, n_);
+    else r_.setZero();
+    if (!r_.allFinite()) throw std::invalid_argument("non-finite reactions");
+}
+
 void Bodies::accelerations(double t, lh_forces_fn fn, void* user) {
     if (!q_) throw std::invalid_argument("arrays not bound (lh_bind)");
     q0_ = Eigen::Map<Eigen::VectorXd>(q_, n_);
     qd0_ = Eigen::Map<Eigen::VectorXd>(qd_, n_);
+    read_reactions();
     evaluate(t, q0_, qd0_, fn, user);
     lu_.compute(mt_);
-    a0_ = lu_.solve(f_);
+    a0_ = lu_.solve(f_ + r_);
     Eigen::Map<Eigen::VectorXd>(qdd_, n_) = a0_;
     write_angular_acceleration(qd0_, a0_);
 }
 
 void Bodies::start(double t, lh_forces_fn fn, void* user) {
     accelerations(t, fn, user);
-    mt0_ = mt_, f0_ = f_;
+    mt0_ = mt_, f0_ = f_, r0_ = r_;
     started_ = true;
 }
 
@@ -163,7 +170,9 @@ void Bodies::step(double t, double h, const double* stiffness, const double* dam
     a0_ = Eigen::Map<Eigen::VectorXd>(qdd_, n_);
     q_known_ = q0_ + h * qd0_ + (h * h * (0.5 - b)) * a0_;
     qd_known_ = qd0_ + (h * (1 - g)) * a0_;
-    history_ = am * (mt0_ * a0_) - af * f0_;
+    // The reactions balance the bodies' inertia: weighted as it is (alpha_m), not as the loads.
+    read_reactions();
+    history_ = am * (mt0_ * a0_ - r0_) - af * f0_;
     const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> k(stiffness, n_, n_);
     const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> c(damping, n_, n_);
     jacobian_ = (1 - am) * mt0_ + (1 - af) * (b * h * h * k + g * h * c);
@@ -175,7 +184,7 @@ void Bodies::step(double t, double h, const double* stiffness, const double* dam
         q_trial_ = q_known_ + (h * h * b) * a_;
         qd_trial_ = qd_known_ + (h * g) * a_;
         evaluate(t + h, q_trial_, qd_trial_, fn, user);
-        work_ = (1 - am) * (mt_ * a_) - (1 - af) * f_ + history_;
+        work_ = (1 - am) * (mt_ * a_ - r_) - (1 - af) * f_ + history_;
         delta_ = lu_.solve(work_);
         if (delta_.squaredNorm() <= tolerance_ * tolerance_ * std::max(a_.squaredNorm(), 1e-6)) break;
         if (iterations_ == max_iterations_)
@@ -188,20 +197,23 @@ void Bodies::step(double t, double h, const double* stiffness, const double* dam
     Eigen::Map<Eigen::VectorXd>(qd_, n_) = qd_trial_;
     Eigen::Map<Eigen::VectorXd>(qdd_, n_) = a_;
     write_angular_acceleration(qd_trial_, a_);
-    mt0_ = mt_, f0_ = f_;
+    mt0_ = mt_, f0_ = f_, r0_ = r_;
 }
 
 void Bodies::save(double* state) const {
     if (!started_) throw std::invalid_argument("lh_save_state before lh_start");
     Eigen::Map<Eigen::MatrixXd>(state, n_, n_) = mt0_;
     Eigen::Map<Eigen::VectorXd>(state + n_ * n_, n_) = f0_;
-    state[n_ * n_ + n_] = 1.0;
+    Eigen::Map<Eigen::VectorXd>(state + n_ * n_ + n_, n_) = r0_;
+    state[n_ * n_ + 2 * n_] = 1.0;
 }
 
 void Bodies::restore(const double* state) {
-    if (state[n_ * n_ + n_] != 1.0) throw std::invalid_argument("lh_restore_state: not a saved state of a started system");
+    if (state[n_ * n_ + 2 * n_] != 1.0)
+        throw std::invalid_argument("lh_restore_state: not a saved state of a started system");
     mt0_ = Eigen::Map<const Eigen::MatrixXd>(state, n_, n_);
     f0_ = Eigen::Map<const Eigen::VectorXd>(state + n_ * n_, n_);
+    r0_ = Eigen::Map<const Eigen::VectorXd>(state + n_ * n_ + n_, n_);
     started_ = true;
 }
 

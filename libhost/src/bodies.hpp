@@ -36,6 +36,7 @@ public:
            const double* added);
     void bind(double* q, double* qd, double* qdd, double* position, double* rotation, double* velocity,
               double* angular_velocity, double* angular_acceleration, double* forces);
+    void bind_reactions(double* reactions) { reactions_ = reactions; }
     void set_scheme(double rho_inf, double tolerance, int max_iterations);
     void place(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
     void place_bound();
@@ -43,7 +44,7 @@ public:
     void start(double t, lh_forces_fn fn, void* user);
     void step(double t, double h, const double* stiffness, const double* damping, lh_forces_fn fn, void* user);
     int iterations() const { return iterations_; }
-    int state_size() const { return n_ * n_ + n_ + 1; }
+    int state_size() const { return n_ * n_ + 2 * n_ + 1; }
     void save(double* state) const;
     void restore(const double* state);
     std::string error;
@@ -52,17 +53,20 @@ private:
     // the trial state (q, qd) into the bound arrays, the loads called back, (Mt, f) assembled
     void evaluate(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, lh_forces_fn fn, void* user);
     void write_angular_acceleration(const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd);
+    void read_reactions();  // r_ from the bound array (zero when none is bound)
 
     std::vector<Body> bodies_;
     int n_;  // 6 per body
     double *q_ = nullptr, *qd_ = nullptr, *qdd_ = nullptr, *position_ = nullptr, *rotation_ = nullptr;
     double *velocity_ = nullptr, *angular_velocity_ = nullptr, *angular_acceleration_ = nullptr, *forces_ = nullptr;
+    double* reactions_ = nullptr;
     double am_ = 0, af_ = 0, gamma_ = 0, beta_ = 0, tolerance_ = 1e-4;
     int max_iterations_ = 20, iterations_ = 0;
     bool started_ = false;
     std::vector<Kinematics> kin_;
     Eigen::MatrixXd mt_, mt0_, jacobian_;
     Eigen::VectorXd f_, f0_, q0_, qd0_, a0_, a_, q_trial_, qd_trial_, q_known_, qd_known_, history_, delta_, work_;
+    Eigen::VectorXd r_, r0_;  // the held reactions of this step and the last
     Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };
 

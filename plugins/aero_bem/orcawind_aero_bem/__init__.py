@@ -71,10 +71,10 @@ OPTIONS = {
     ),
     "tower_inertial_loads": Option(
         "bool",
-        False,
-        "with tower_flexible: return the inertial reaction of the tower's elastic motion to the body too (the "
-        "weight's shift always is); off by default: the explicit host coupling at dt_global 0.2 s grows at the "
-        "tower mode with it",
+        True,
+        "with tower_flexible: the inertial reaction of the tower's elastic motion on the body (the weight's shift "
+        "always is), coupled implicitly: its sensitivity to the body's acceleration in the host's mass matrix, the "
+        "modes corrected to the solved motion (lf_correct); false: the tower vibrates on the body as on a fixed base",
     ),
     "spin_reaction": Option(
         "bool",
@@ -116,7 +116,7 @@ def turbine_model(options: Mapping, case_dir: Path, dt: float, ctx: BackendConte
         model.tower_dof = model.deck_tower_dof
     if options.get("blade_flexible"):
         model.blade_dof = model.deck_blade_dof
-    model.tower_inertial_loads = bool(options.get("tower_inertial_loads", False))
+    model.tower_inertial_loads = bool(options.get("tower_inertial_loads", True))
     if ctx is not None:
         model.gravity = ctx.case.gravity
     model.time_step = dt
@@ -161,7 +161,18 @@ class BemTurbine:
             self.controller.attach(self.lib, model)
         self._base = np.zeros(3)
         self._ref = np.zeros(3)
+        self._target = np.zeros(6)  # the reference point's acceleration the last step went towards
         self.averaged = case.turbine_loads == "averaged"
+        sensitivity = self.lib.load_sensitivity(case.dt_global)
+        self._coupling = self._to_reference(sensitivity) if sensitivity.any() else None
+
+    def _to_reference(self, matrix: np.ndarray) -> np.ndarray:
+        """A 6x6 between the tower base's loads and acceleration (tower-base frame) moved to the body's
+        reference point and the global axes, at rest."""
+        x, y, z = self.position
+        arm = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+        g = np.block([[self.heading, np.zeros((3, 3))], [arm @ self.heading, self.heading]])
+        return g @ matrix @ g.T
 
     def _send(self, state: BodyState) -> None:
         p, v, a = state.point(self.position)
@@ -173,6 +184,7 @@ class BemTurbine:
         k[18:21] = a
         k[21:24] = state.angular_acceleration
         self._base, self._ref = p, state.position
+        self._target = np.concatenate([state.acceleration, state.angular_acceleration])
 
     def initialize(self, t0: float, bodies: Mapping[str, BodyState]) -> None:
         self._send(bodies[self.body])
@@ -192,10 +204,30 @@ class BemTurbine:
         self.lib.restore_state(saved["libfast"].tobytes())
         self._base, self._ref = saved["base"], saved["ref"]
 
+    def added_mass(self) -> dict[str, np.ndarray]:
+        """The part of the elastic tower's reaction that follows the body's acceleration over a step."""
+        return {self.body: -self._coupling} if self._coupling is not None else {}
+
+    def _about_reference(self, load: np.ndarray) -> np.ndarray:
+        f, m = load[:3], load[3:]
+        return np.concatenate([f, m + cross(self._base - self._ref, f)])
+
     def loads(self) -> dict[str, np.ndarray]:
         held = self.lib.mean_loads if self.averaged else self.lib.loads
-        f, m = held[:3], held[3:]
-        return {self.body: np.concatenate([f, m + cross(self._base - self._ref, f)])}
+        return {self.body: self._about_reference(held - self.lib.reaction)}
+
+    def reactions(self) -> dict[str, np.ndarray]:
+        """The elastic tower's inertial reaction at the step's end, less its part that follows the body's
+        acceleration (in the host's mass matrix, `added_mass`)."""
+        if self._coupling is None:
+            return {}
+        return {self.body: self._about_reference(self.lib.reaction) - self._coupling @ self._target}
+
+    def correct(self, bodies: Mapping[str, BodyState]) -> None:
+        """The host's solved end state, which the step's target only predicted (lf_correct)."""
+        if self._coupling is not None:
+            self._send(bodies[self.body])
+            self.lib.correct()
 
     def outputs(self) -> dict[str, float]:
         return dict(zip(self.lib.channels, self.lib.outputs.tolist()))

@@ -70,9 +70,9 @@ OPTIONS = {
     "tolerance": Option("number", 1e-6, "implicit: Newton's node position tolerance", "m", positive=True),
     "max_pieces": Option(
         "integer",
-        1,
-        "implicit: where Newton fails in a host step (a clump lifting off, a wire going slack), redo it in 2, "
-        "4, ... up to this many implicit pieces; 1 never splits",
+        16,
+        "implicit: where Newton fails in a host step (a clump lifting off, a wire going slack, a sudden change "
+        "of the fairleads' acceleration), redo it in 2, 4, ... up to this many implicit pieces; 1 never splits",
         choices=(1, 2, 4, 8, 16, 32, 64),
     ),
     "substep": Option("number", None, "explicit: largest sub-step; default the file's dtM", "s", positive=True),
