@@ -196,21 +196,28 @@ def test_simplified_line1_law_is_fig14():
     assert [simple.lines[i].type for i in range(3)] == ["line1", "chain", "chain"]
 
 
-def test_the_implicit_scheme_splits_the_steps_where_the_clump_lifts_off():
-    """The full CTMS in its storm: the implicit step alone stops where Newton fails (about 11 s);
-    split into pieces there (max_pieces) it runs on and agrees with the explicit reference."""
+def test_the_implicit_scheme_runs_through_the_clump_lifting_off():
+    """The full CTMS in its storm: the implicit step alone (whole steps, no splitting) runs through the
+    clump's lift-offs (it stopped at about 11 s before its Newton iterations were globalised), and in 4
+    pieces per step it agrees with the explicit reference."""
     import orcawind
     from orcawind.errors import OrcawindError
 
     case = EXAMPLE / "ctms_full.toml"
     common = ["simulation.tmax=30", "output.channels=[]"]
-    with pytest.raises(OrcawindError, match="max_pieces"):
-        orcawind.simulate(orcawind.load_case(case, [*common, "mooring.scheme=implicit"]))
-    split = orcawind.simulate(orcawind.load_case(case, [*common, "mooring.scheme=implicit", "mooring.max_pieces=64"]))
+    whole = orcawind.simulate(orcawind.load_case(case, [*common, "mooring.scheme=implicit"]))
+    assert whole["Time"][-1] == pytest.approx(30.0)
+    split = orcawind.simulate(
+        orcawind.load_case(case, [*common, "mooring.scheme=implicit", "mooring.pieces=4", "mooring.max_pieces=4"])
+    )
     reference = orcawind.simulate(orcawind.load_case(case, common))  # the example's explicit scheme
     for channel in ("PtfmSurge", "PtfmPitch", "FAIRTEN1", "FAIRTEN2"):
         a, b = split[channel], reference[channel]
         assert abs(a.mean() / b.mean() - 1) < 0.01, channel
         assert abs(a.max() / b.max() - 1) < 0.05, channel
+    with pytest.raises(OrcawindError, match="max_pieces"):
+        orcawind.simulate(
+            orcawind.load_case(case, [*common, "simulation.tmax=0.2", "mooring.scheme=implicit", "mooring.pieces=4"])
+        )
     with pytest.raises(OrcawindError, match="max_pieces"):
         orcawind.load_case(case, ["mooring.max_pieces=3"])

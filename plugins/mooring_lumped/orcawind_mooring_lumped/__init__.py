@@ -68,6 +68,12 @@ OPTIONS = {
     ),
     "spectral_radius": Option("number", 0.8, "implicit: generalized-alpha spectral radius", minimum=0.0),
     "tolerance": Option("number", 1e-6, "implicit: Newton's node position tolerance", "m", positive=True),
+    "pieces": Option(
+        "integer",
+        1,
+        "implicit: pieces every host step is done in, to resolve fast events (a clump's snatch on its chain)",
+        choices=(1, 2, 4, 8, 16, 32, 64),
+    ),
     "max_pieces": Option(
         "integer",
         1,
@@ -166,7 +172,9 @@ class Lumped:
             self.system.set_scheme(EXPLICIT, substep, opts["tolerance"])
         else:
             self.system.set_scheme(IMPLICIT, opts["spectral_radius"], opts["tolerance"])
-            self.system.set_splitting(opts["max_pieces"])
+            if opts["pieces"] > opts["max_pieces"]:
+                raise ctx.error("pieces", f"{opts['pieces']} is more than max_pieces ({opts['max_pieces']})")
+            self.system.set_splitting(opts["pieces"], opts["max_pieces"])
         self.winches = []
         for k, winch in enumerate(opts["winches"]):
             path = []

@@ -150,8 +150,8 @@ class LumpedSystem:
     def set_scheme(self, scheme: int, parameter: float, tolerance: float) -> None:
         self._check(self._lib.lm_set_scheme(self._handle, scheme, parameter, tolerance), "scheme")
 
-    def set_splitting(self, max_pieces: int) -> None:
-        self._check(self._lib.lm_set_splitting(self._handle, max_pieces), "max_pieces")
+    def set_splitting(self, pieces: int, max_pieces: int) -> None:
+        self._check(self._lib.lm_set_splitting(self._handle, pieces, max_pieces), "pieces")
 
     def set_coupled(self, positions: np.ndarray, velocities: np.ndarray) -> None:
         self._positions[:] = positions

@@ -124,11 +124,12 @@ int lm_set_waves(lm_system* system, int count, const double* omega, const double
  * sub-step in s (explicit), and the implicit scheme's Newton position tolerance in m. */
 int lm_set_scheme(lm_system* system, int scheme, double parameter, double tolerance);
 
-/* Implicit scheme: where Newton does not converge in a step (a clump weight lifting off, a wire or a
- * line going slack inside it), do the step again in 2, 4, ... up to `max_pieces` implicit pieces (a
- * power of 2, at most 64; 1, the default, never splits). A split is a discrete decision, so results
- * then depend on it; the host's later trials of the same step keep the split. */
-int lm_set_splitting(lm_system* system, int max_pieces);
+/* Implicit scheme: do every step in `pieces` implicit pieces (a power of 2; 1, the default, is the whole
+ * step: more resolve fast events such as a clump's snatch), and where Newton does not converge in a
+ * step (a clump weight lifting off, a wire or a line going slack inside it) do it again in twice as
+ * many, up to `max_pieces` (a power of 2 >= pieces, at most 64; 1 never splits). A split is a discrete
+ * decision, so results then depend on it; the host's later trials of the same step keep the split. */
+int lm_set_splitting(lm_system* system, int pieces, int max_pieces);
 
 /* Positions and velocities of the coupled points (3 each, in point order) at the end of the next
  * step; the step moves them on the cubic Hermite path from the committed ones. The first call also

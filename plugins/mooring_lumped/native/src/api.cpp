@@ -87,8 +87,8 @@ LM_EXPORT int lm_set_scheme(lm_system* system, int scheme, double parameter, dou
     return guarded(system, [&](lumped::System& s) { s.set_scheme(scheme, parameter, tolerance); });
 }
 
-LM_EXPORT int lm_set_splitting(lm_system* system, int max_pieces) {
-    return guarded(system, [&](lumped::System& s) { s.set_splitting(max_pieces); });
+LM_EXPORT int lm_set_splitting(lm_system* system, int pieces, int max_pieces) {
+    return guarded(system, [&](lumped::System& s) { s.set_splitting(pieces, max_pieces); });
 }
 
 LM_EXPORT int lm_set_coupled(lm_system* system, const double* positions, const double* velocities) {

@@ -112,7 +112,7 @@ double System::statics(double tolerance, int max_iterations) {
         double slope = 0, drag = 0;  // dE/ds along the step, and the drag's share of -slope
         for (int u = 0; u < unknown_count(); ++u) {
             slope -= residual.segment<3>(3 * u).dot(delta_.segment<3>(3 * u));
-            drag += loads_.drag[unknown_nodes_[u]].dot(delta_.segment<3>(3 * u));
+            drag += loads_.nonpotential[unknown_nodes_[u]].dot(delta_.segment<3>(3 * u));
         }
         double step = 1.0;
         bool accepted = false;
@@ -187,12 +187,12 @@ void System::commit() {
     coupled_x0_ = coupled_x1_, coupled_v0_ = coupled_v1_;
     time_ += step_;
     trial_ = false;
-    pieces_ = 1;  // the next step tries whole first
+    pieces_ = min_pieces_;  // the next step tries the fewest pieces first
 }
 
 void System::implicit_step(double h) {
-    // The whole step first; where Newton fails (a clump lifting off, a line going slack inside the step)
-    // the step again in 2, 4, ... 64 implicit pieces, the coupled points on their Hermite path. The
+    // In `min_pieces_` pieces first (1: whole); where Newton fails (a line going slack inside the step)
+    // the step again in twice as many, up to `max_pieces_`, the coupled points on their Hermite path. The
     // host's later trials of the same step start from as many pieces, so that the loads it iterates
     // on stay one smooth function of its trial state.
     for (;; pieces_ *= 2) {
@@ -214,7 +214,6 @@ void System::implicit_step(double h) {
                                      std::to_string(last_correction_) + " m); try a smaller step" +
                                      (max_pieces_ == 1 ? " or let the steps split (max_pieces)" : ""));
         }
-        if (piece_inertia_.size() != x_.size()) piece_inertia_.resize(x_.size());  // once
     }
     for (int c = 0; c < coupled_count(); ++c) at_[coupled_[c]] = (coupled_v1_[c] - coupled_v0_[c]) / h;
 }
@@ -222,9 +221,19 @@ void System::implicit_step(double h) {
 bool System::implicit_piece(double h, double fraction, double whole, const std::vector<Vec3>& x0,
                             const std::vector<Vec3>& v0, const std::vector<Vec3>& a0,
                             const std::vector<Vec3>& inertia0, const std::vector<Vec3>& force0) {
-    // Newton on the end accelerations, the Jacobian refreshed every iteration and the correction
-    // halved while it does not reduce the residual (seabed touch-downs would make it cycle).
-    const double am = am_, af = af_, g = gamma_, b = beta_;
+    // Newton on the end accelerations a, the Jacobian J refreshed every iteration. With x = x_pred + b h^2 a
+    // the residual r is the gradient in x of the step's incremental potential
+    //   Phi = (1 - am) b h^2 / 2 a.M a + b h^2 (am M a0 - af F0).a + (1 - af) (E(x) - W),
+    // E the lines' potential energy and W the work of the loads with no potential (damping, drag, friction,
+    // the waves), taken by the trapezoid along each correction, M held at the iterate's. J is positive
+    // definite, so the correction goes downhill in Phi; it is halved until Phi falls by Armijo's fraction
+    // of its predicted fall (E's terms are convex in the nodes: slack-taut kinks cannot trap the halving).
+    // Why: at a kink (a wire or the auxiliary chain going slack, the clump's support switching between
+    // them) a whole correction sized by one side's stiffness (1e9 N wires on a 390 t clump) lands far on
+    // the other side, and back; the residual's norm is no merit across a kink and let it cycle.
+    constexpr double kArmijo = 1e-4, kRounding = 1e-12;  // E's rounding: this much of its terms' sum
+    constexpr int kHalvings = 30;
+    const double am = am_, af = af_, g = gamma_, b = beta_, bh2 = b * h * h;
     std::vector<Vec3>& x = xt_;
     std::vector<Vec3>& v = vt_;
     std::vector<Vec3>& a = at_;
@@ -243,28 +252,48 @@ bool System::implicit_piece(double h, double fraction, double whole, const std::
             rhs_.segment<3>(3 * u) = (1 - am) * trial_loads_.mass[n] * a[n] + am * inertia0[n] -
                                      (1 - af) * trial_loads_.force[n] - af * force0[n];
         }
-        return rhs_.norm();
     };
-    double norm = residual();
+    residual();
+    double magnitude = 0, trial_magnitude = 0;
+    double energy = potential(x, trial_loads_, magnitude);
     iterations_ = 0;
     for (;;) {
-        factorize(trial_loads_, 1 - am, (1 - af) * g * h, (1 - af) * b * h * h, true);
+        factorize(trial_loads_, 1 - am, (1 - af) * g * h, (1 - af) * b * h * h);
         delta_ = solver_.solve(rhs_);
-        last_correction_ = b * h * h * largest(delta_);
+        last_correction_ = bh2 * largest(delta_);
         if (last_correction_ <= tolerance_) return true;  // the evaluated state is the step's end
         ++iterations_;  // slow and still far off (a kink inside the step): split it; slow but close: go on
         const bool stuck = max_pieces_ > 1 && iterations_ > kSplitAfter && last_correction_ > 1e3 * tolerance_;
         if (stuck || iterations_ > kMaxIterations || !std::isfinite(last_correction_)) return false;
+        // Phi along a - s delta: its slope at s = 0, the inertia's terms in s and s^2, the dead loads' and
+        // the non-potential loads' work at s = 0, all per unit s
+        double slope = 0, inertia = 0, curvature = 0, dead = 0, work = 0;
+        for (int u = 0; u < unknown_count(); ++u) {
+            const int n = unknown_nodes_[u];
+            const Vec3 d = delta_.segment<3>(3 * u), md = trial_loads_.mass[n] * d;
+            slope -= bh2 * rhs_.segment<3>(3 * u).dot(d);
+            inertia -= md.dot(a[n]);
+            curvature += md.dot(d);
+            dead -= bh2 * (am * inertia0[n] - af * force0[n]).dot(d);
+            work -= bh2 * trial_loads_.nonpotential[n].dot(d);
+        }
         double step = 1.0;
-        for (int halving = 0;; ++halving) {
+        for (int halving = 0;; ++halving, step *= 0.5) {
             for (int u = 0; u < unknown_count(); ++u) a[unknown_nodes_[u]] -= step * delta_.segment<3>(3 * u);
-            const double trial = residual();
-            if (trial < norm || halving == 10) {
-                norm = trial;
+            residual();
+            const double e = potential(x, trial_loads_, trial_magnitude);
+            double trial_work = 0;
+            for (int u = 0; u < unknown_count(); ++u)
+                trial_work -= bh2 * trial_loads_.nonpotential[unknown_nodes_[u]].dot(delta_.segment<3>(3 * u));
+            const double change = (1 - am) * bh2 * step * (inertia + 0.5 * step * curvature) + step * dead +
+                                  (1 - af) * (e - energy - 0.5 * step * (work + trial_work));
+            const double rounding = kRounding * (1 - af) * std::max(magnitude, trial_magnitude);
+            if (change <= kArmijo * step * slope + rounding) {  // a non-finite trial fails it
+                energy = e, magnitude = trial_magnitude;
                 break;
             }
             for (int u = 0; u < unknown_count(); ++u) a[unknown_nodes_[u]] += step * delta_.segment<3>(3 * u);
-            step *= 0.5;
+            if (halving == kHalvings || !(slope < 0)) return false;  // no fall along J^-1 r: split the step
         }
     }
 }

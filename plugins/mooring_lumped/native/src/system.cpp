@@ -1,6 +1,7 @@
 // Building the system and evaluating its loads (the lumped-mass model of MoorDyn, Hall & Goupee 2015).
 #include "system.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -31,7 +32,7 @@ void Loads::resize(std::size_t nodes, std::size_t segments) {
     mass.assign(nodes, Mat3::Zero());
     stiffness.assign(nodes, Mat3::Zero());
     damping.assign(nodes, Mat3::Zero());
-    drag.assign(nodes, Vec3::Zero());
+    nonpotential.assign(nodes, Vec3::Zero());
     segment_stiffness.assign(segments, Mat3::Zero());
     segment_damping.assign(segments, Mat3::Zero());
     segment_slack_stiffness.assign(segments, Mat3::Zero());
@@ -196,10 +197,13 @@ void System::update_flow(const std::vector<Vec3>& x) const {
     flow_time_ = t;
 }
 
-void System::set_splitting(int max_pieces) {
-    if (max_pieces < 1 || max_pieces > 64 || (max_pieces & (max_pieces - 1)))
-        throw std::invalid_argument("max_pieces must be 1, 2, 4, ... or 64, got " + std::to_string(max_pieces));
-    max_pieces_ = max_pieces;
+void System::set_splitting(int pieces, int max_pieces) {
+    const auto power = [](int n) { return n >= 1 && n <= 64 && !(n & (n - 1)); };
+    if (!power(pieces) || !power(max_pieces) || pieces > max_pieces)
+        throw std::invalid_argument("pieces and max_pieces must be 1, 2, 4, ... or 64, pieces <= max_pieces, got " +
+                                    std::to_string(pieces) + " and " + std::to_string(max_pieces));
+    min_pieces_ = pieces_ = pieces, max_pieces_ = max_pieces;
+    piece_inertia_.resize(x_.size());  // a split step's start (the other piece_ vectors are copies)
 }
 
 void System::set_scheme(int scheme, double parameter, double tolerance) {
@@ -298,7 +302,7 @@ void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Lo
         out.mass[n].setZero();
         out.stiffness[n].setZero();
         out.damping[n].setZero();
-        out.drag[n].setZero();
+        out.nonpotential[n].setZero();
     }
     for (const Line& line : lines_) {
         const lm_line& s = line.spec;
@@ -316,6 +320,8 @@ void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Lo
             out.tension[j] = tension;
             out.force[na] += tension * t;
             out.force[nb] -= tension * t;
+            out.nonpotential[na] += line.damping * strain_rate * t;
+            out.nonpotential[nb] -= line.damping * strain_rate * t;
             const Mat3 tt = t * t.transpose();
             out.segment_stiffness[j] =
                 l > line.l0 ? Mat3(modulus / line.l0 * tt + elastic / l * (Mat3::Identity() - tt)) : Mat3::Zero();
@@ -343,15 +349,17 @@ void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Lo
             const Vec3 flow = waves ? Vec3(current + flow_velocity_[n]) : current;
             Vec3 drag = Vec3::Zero();
             add_drag(flow - v[n], q, transverse * share, axial * share, drag, out.damping[n]);
-            out.drag[n] += drag;
+            out.nonpotential[n] += drag;
             Vec3 force = drag + Vec3(0, 0, -wet_weight * share);
             if (waves) {  // Froude-Krylov and added mass of the accelerating water, across and along
                 const Vec3 a = flow_acceleration_[n];
                 const Vec3 along = a.dot(q) * q;
-                force += rho * line.area * share * ((1 + s.ca) * (a - along) + (1 + s.ca_axial) * along);
+                const Vec3 pressure = rho * line.area * share * ((1 + s.ca) * (a - along) + (1 + s.ca_axial) * along);
+                force += pressure;
+                out.nonpotential[n] += pressure;
             }
-            add_seabed(x[n], v[n], q, s.diameter * share, line.contact_softening, force, out.stiffness[n],
-                       out.damping[n]);
+            add_seabed(x[n], v[n], q, s.diameter * share, line.contact_softening, force, out.nonpotential[n],
+                       out.stiffness[n], out.damping[n]);
             out.mass[n] += mass;
             out.force[n] += force;
             if (k == 0 || k == nseg) {  // what this line alone does to its end point
@@ -369,10 +377,14 @@ void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Lo
         out.mass[p] += (pt.mass + rho * pt.added_mass * pt.volume) * Mat3::Identity();
         out.force[p].z() += (rho * pt.volume - pt.mass) * g;
         const Vec3 relative = (waves ? Vec3(current + flow_velocity_[p]) : current) - v[p];
-        if (waves) out.force[p] += rho * pt.volume * (1 + pt.added_mass) * flow_acceleration_[p];
+        if (waves) {
+            const Vec3 pressure = rho * pt.volume * (1 + pt.added_mass) * flow_acceleration_[p];
+            out.force[p] += pressure;
+            out.nonpotential[p] += pressure;
+        }
         const double drag = 0.5 * rho * pt.drag_area;
         const Vec3 pull = drag * relative.norm() * relative;
-        out.drag[p] += pull;
+        out.nonpotential[p] += pull;
         out.force[p] += pull;
         out.damping[p] += drag * 2.0 * relative.norm() * Mat3::Identity();
     }
@@ -396,11 +408,12 @@ void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Lo
         }
         const double unstretched =
             winch.mode == LM_WINCH_PAYOUT ? winch.length + winch.value * evaluation_time_ : winch.length;
-        double tension = 0, dt_dl = 0, dt_drate = 0;
+        double tension = 0, elastic = 0, dt_dl = 0, dt_drate = 0;
         if (winch.mode == LM_WINCH_TENSION) {
-            tension = winch.value;
+            tension = elastic = winch.value;
         } else if (length > unstretched && unstretched > 0) {
-            tension = winch.ea * (length - unstretched) / unstretched + winch.damping * rate / unstretched;
+            elastic = winch.ea * (length - unstretched) / unstretched;
+            tension = elastic + winch.damping * rate / unstretched;
             dt_dl = winch.ea / unstretched, dt_drate = winch.damping / unstretched;
             if (tension < 0) tension = dt_dl = dt_drate = 0;  // the damping cannot push
         }
@@ -409,7 +422,10 @@ void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Lo
         out.winch_length[w] = length;
         out.winch_axial_stiffness[w] = dt_dl;
         out.winch_axial_damping[w] = dt_drate;
-        for (std::size_t k = 0; k < m; ++k) out.force[winch.path[k]] -= tension * gradient[k];
+        for (std::size_t k = 0; k < m; ++k) {
+            out.force[winch.path[k]] -= tension * gradient[k];
+            out.nonpotential[winch.path[k]] -= (tension - elastic) * gradient[k];
+        }
         for (Mat3& g : out.winch_geometric[w]) g *= tension;
     }
 }
@@ -423,7 +439,7 @@ double System::seabed_height(const Vec3& p) const {
 // touch-downs do not stall Newton's iterations, and Coulomb friction in the plane, across and along
 // the line's tangent q, regularised as mu N tanh(|v| / v_slip) (a smooth stick-slip).
 void System::add_seabed(const Vec3& x, const Vec3& v, const Vec3& q, double area, double soft, Vec3& force,
-                        Mat3& stiffness, Mat3& damping) const {
+                        Vec3& nonpotential, Mat3& stiffness, Mat3& damping) const {
     const double below = (seabed_height(x) - x.z()) * normal_.z();  // distance under the plane
     if (!(soft > 0 || below > 0)) return;
     const double root = std::sqrt(below * below + soft * soft);
@@ -435,7 +451,10 @@ void System::add_seabed(const Vec3& x, const Vec3& v, const Vec3& q, double area
     const Mat3 nn = normal_ * normal_.transpose();
     const double normal_force = env_.seabed_stiffness * depth * area;
     force += (normal_force - env_.seabed_damping * slope * vn * area) * normal_;
-    stiffness += (env_.seabed_stiffness * slope - env_.seabed_damping * curvature * vn) * area * nn;
+    nonpotential -= env_.seabed_damping * slope * vn * area * normal_;
+    // the damping's change with depth only while the sum stays a spring: rising fast out of the contact it
+    // would outweigh the spring and leave the implicit step's Newton matrix indefinite (no descent)
+    stiffness += std::max(0.0, env_.seabed_stiffness * slope - env_.seabed_damping * curvature * vn) * area * nn;
     damping += env_.seabed_damping * slope * area * nn;
     if (env_.friction[0] <= 0 && env_.friction[1] <= 0) return;
     const Vec3 in_plane = v - vn * normal_;
@@ -457,6 +476,7 @@ void System::add_seabed(const Vec3& x, const Vec3& v, const Vec3& q, double area
         }
         const Vec3 e = u / speed;
         force -= scale * std::tanh(ratio) * e;
+        nonpotential -= scale * std::tanh(ratio) * e;
         const Mat3 ee = e * e.transpose();
         damping += scale * (sech2 / vs * ee + std::tanh(ratio) / speed * (space - ee));
     };

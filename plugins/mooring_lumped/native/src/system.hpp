@@ -53,7 +53,9 @@ struct Loads {
     std::vector<Mat3> mass;       // per node, with added mass
     std::vector<Mat3> stiffness;  // per node: seabed (segments apart)
     std::vector<Mat3> damping;    // per node: drag, seabed
-    std::vector<Vec3> drag;       // per node: the drag in `force`, the one load with no potential (statics)
+    // per node: the loads in `force` with no potential (drag, damping, friction, the waves' pressure), which
+    // the merits of statics and of the implicit step take as work along a correction
+    std::vector<Vec3> nonpotential;
     std::vector<Mat3> segment_stiffness, segment_damping;
     std::vector<Mat3> segment_slack_stiffness;  // EA / l0 t t^T of a slack segment (its taut branch)
     std::vector<double> tension;  // per segment, elastic + internal damping
@@ -81,7 +83,7 @@ public:
     int point_count() const { return static_cast<int>(points_.size()); }
 
     void set_scheme(int scheme, double parameter, double tolerance);
-    void set_splitting(int max_pieces);
+    void set_splitting(int pieces, int max_pieces);
     void set_waves(int count, const double* omega, const double* amplitude, const double* phase, double direction);
     int add_winch(const int* path, int count, int mode, double ea, double damping, double length, double value);
     void winch_state(int winch, double* tension, double* unstretched, double* length) const;
@@ -130,7 +132,7 @@ private:
     void initial_shape();
     double seabed_height(const Vec3& p) const;
     void add_seabed(const Vec3& x, const Vec3& v, const Vec3& q, double area, double soft, Vec3& force,
-                    Mat3& stiffness, Mat3& damping) const;
+                    Vec3& nonpotential, Mat3& stiffness, Mat3& damping) const;
 
     // waves: per component omega, wave number, amplitude, phase; the flow at each node, and when
     struct Wave {
@@ -165,7 +167,7 @@ private:
     std::vector<Vec3> piece_x_, piece_v_, piece_a_, piece_inertia_, piece_force_;  // a split step's start
     double last_correction_ = 0;             // of the last Newton iteration, for messages
     int pieces_ = 1;                         // the current step's split (kept over the host's trials)
-    int max_pieces_ = 1;                     // 1: never split
+    int min_pieces_ = 1, max_pieces_ = 1;    // each step's first split and its largest (1, 1: whole steps)
     Loads loads_, trial_loads_;
     bool started_ = false;  // the committed accelerations and loads are known
     bool fresh_ = true;     // the first set_coupled also places the committed state
