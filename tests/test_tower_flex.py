@@ -296,8 +296,6 @@ structure = "rosco:IEA-15-240-RWT-UMaineSemi"
 initial_velocity = [0.0, 0.0, 0.0, 0.0, 0.5, 0.0]  # a pitch kick
 [bodies.hydro]
 backend = "cummins"
-[mooring]
-backend = "lumped"
 [[turbines]]
 name = "T1"
 body = "platform"
@@ -311,13 +309,13 @@ channels = ["YawBrTDxp"]
 
 
 def test_the_floating_tower_mode_takes_the_platform_along(model, tmp_path):
-    """Parked on the free floating VolturnUS-S, still air and water, a pitch kick: with the tower's inertial
-    reaction coupled implicitly (the default), the fore-aft mode's frequency against an eigen-analysis of
-    the platform's rigid mass and infinite-frequency added mass coupled to FA1 and FA2 through their
-    momenta (this file's quadrature): within 2 % at a 0.1 s host step; at the default 0.2 s within 4 % (the
-    host's period error at 11 steps a period, about (omega h)^2 / 12 = 3 %), and not growing. libfast's
-    load sensitivity over one sub-step against B M^-1 B^T of the same quadrature within 1 %. Without the
-    reaction the tower vibrates as on a fixed base, 30 % lower."""
+    """Parked on the free floating VolturnUS-S (no mooring: the lines' own dynamics are not in the
+    eigen-analysis), still air and water, a pitch kick: with the tower's inertial reaction coupled
+    implicitly (the default), the fore-aft mode's frequency against an eigen-analysis of the platform's
+    rigid mass and infinite-frequency added mass coupled to FA1 and FA2 through their momenta (this
+    file's quadrature), within 2 % at host steps of 0.1 s and the default 0.2 s, and not growing.
+    libfast's load sensitivity over one sub-step against B M^-1 B^T of the same quadrature within 1 %.
+    Without the reaction the tower vibrates as on a fixed base, 30 % lower."""
     import orcawind
     from orcawind.coupling import Simulation
 
@@ -354,6 +352,6 @@ def test_the_floating_tower_mode_takes_the_platform_along(model, tmp_path):
           f"eigen-analysis {expected:.4f} Hz, without the reaction {peaks[False, 0.2]:.4f} Hz; "
           f"late/early amplitude {late:.2f}")  # fmt: skip
     assert peaks[True, 0.1] == pytest.approx(expected, rel=0.02)
-    assert peaks[True, 0.2] == pytest.approx(expected, rel=0.04)
+    assert peaks[True, 0.2] == pytest.approx(expected, rel=0.02)
     assert late < 1.0
     assert peaks[False, 0.2] < 0.8 * expected
