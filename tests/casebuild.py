@@ -37,6 +37,7 @@ def rotor_case(
     tmax: float = 60.0,
     wind_extra: str = "",
     turbine_extra: str = "",
+    tower_flexible: bool = False,
 ) -> str:
     return f"""
 [simulation]
@@ -58,5 +59,7 @@ name = "T1"
 body = "platform"
 rotor_speed = {rpm}
 pitch = {pitch}
+tower_flexible = {str(tower_flexible).lower()}  # rigid by default: the rotor's own physics, against closed forms
+blade_flexible = false
 {turbine_extra}
 """

@@ -86,7 +86,10 @@ def test_wind_step_8_to_14(tmp_path):
         "speed = 12.0             # m/s at reference_height",
         'kind = "uniform"\ntimes = [0, 60, 60.02, 400]\nspeeds = [8, 8, 14, 14]',
     )
-    result = run_case(tmp_path, text, ["simulation.tmax=300", "turbines.T1.rotor_speed=5.69", "turbines.T1.pitch=0"])
+    rigid = ["turbines.T1.tower_flexible=false", "turbines.T1.blade_flexible=false"]  # the figures above are its
+    result = run_case(
+        tmp_path, text, ["simulation.tmax=300", "turbines.T1.rotor_speed=5.69", "turbines.T1.pitch=0", *rigid]
+    )
     t, rpm, pitch = result["Time"], result["RotSpeed"], result["BldPitch1"]
     after = t > 60
     assert 1.1 * RATED_RPM < rpm[after].max() < 1.4 * RATED_RPM  # overshoot

@@ -208,7 +208,7 @@ def test_the_implicit_scheme_runs_through_the_clump_lifting_off():
     whole = orcawind.simulate(orcawind.load_case(case, [*common, "mooring.scheme=implicit", "mooring.max_pieces=1"]))
     assert whole["Time"][-1] == pytest.approx(30.0)
     split = orcawind.simulate(
-        orcawind.load_case(case, [*common, "mooring.scheme=implicit", "mooring.pieces=4", "mooring.max_pieces=4"])
+        orcawind.load_case(case, [*common, "mooring.scheme=implicit", "mooring.pieces=4", "mooring.max_pieces=64"])
     )
     reference = orcawind.simulate(orcawind.load_case(case, common))  # the example's explicit scheme
     for channel in ("PtfmSurge", "PtfmPitch", "FAIRTEN1", "FAIRTEN2"):

@@ -40,9 +40,7 @@ grid = [7, 7]
 duration = 80.0
 cache = false"""
 # turbulent wind from a box (resources/wind.f32), a flexible tower, prescribed rotor speed and pitch
-FIELD_CASE = rotor_case(
-    10.0, MOTION, rpm=7.0, pitch=0.0, tmax=10.0, wind_extra=KAIMAL, turbine_extra="tower_flexible = true"
-)
+FIELD_CASE = rotor_case(10.0, MOTION, rpm=7.0, pitch=0.0, tmax=10.0, wind_extra=KAIMAL, tower_flexible=True)
 UNIFORM = 'kind = "uniform"\ntimes = [0.0, 4.0, 6.0]\nspeeds = [8.0, 11.0, 9.5]\nshear_exponent = 0.2'
 UNIFORM_CASE = rotor_case(8.0, MOTION, rpm=6.5, pitch=1.0, tmax=10.0, wind_extra=UNIFORM)
 INPUTS = (

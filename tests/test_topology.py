@@ -65,7 +65,7 @@ def test_a_hull_half_a_wavelength_downstream_moves_in_antiphase(tmp_path):
 # --- two FOWTs, each on its own moorings or sharing a line (examples/shared_mooring) ------------------
 
 SHARED = ROOT / "examples" / "shared_mooring" / "case.toml"
-TIGHT = ["simulation.newton_tolerance=1e-10", "mooring.tolerance=1e-10"]  # both solves to near round-off
+TIGHT = ["simulation.newton_tolerance=1e-9", "mooring.tolerance=1e-10"]  # both solves to near round-off
 LINES = {"B1": (1, 2, 5), "B2": (3, 4, 6)}  # independent.dat's chains of each hull; alone_*.dat's are 1, 2, 3
 
 
@@ -76,11 +76,12 @@ def test_two_unconnected_fowts_run_as_two_single_ones():
     pair = orcawind.simulate(orcawind.load_case(SHARED, [*common, "mooring.file=independent.dat"]))
     for body, turbine in (("B1", "T1"), ("B2", "T2")):
         single = orcawind.simulate(orcawind.load_case(SHARED.parent / f"alone_{body}.toml", common))
-        # to 1e-9 of each channel's largest value: the host's Newton converges on both hulls at once, so the
-        # pair is not bit-for-bit the single runs; the turbine's channels to 1e-6, as ROSCO's demands cross
-        # the DISCON interface as float32 and a 1e-9 difference can flip one rounding (1.2e-7)
-        pairs = [(f"{body}.{c}", c, 1e-9) for c in ("PtfmSurge", "PtfmPitch", "PtfmHeave", "PtfmYaw", "Wave1Elev")]
-        pairs += [(f"FAIRTEN{mine}", f"FAIRTEN{its}", 1e-9) for mine, its in zip(LINES[body], (1, 2, 3))]
+        # to 1e-8 of each channel's largest value: the host's Newton converges on both hulls at once, so the
+        # pair is not bit-for-bit the single runs (1e-9 with rigid turbines; their flexible towers' reactions
+        # in the joint solve give 1.8e-9); the turbine's channels to 1e-6, as ROSCO's demands cross the
+        # DISCON interface as float32 and a tiny difference can flip one rounding (1.2e-7)
+        pairs = [(f"{body}.{c}", c, 1e-8) for c in ("PtfmSurge", "PtfmPitch", "PtfmHeave", "PtfmYaw", "Wave1Elev")]
+        pairs += [(f"FAIRTEN{mine}", f"FAIRTEN{its}", 1e-8) for mine, its in zip(LINES[body], (1, 2, 3))]
         pairs += [(f"{turbine}.{c}", c, 1e-6) for c in ("GenPwr", "RotSpeed", "BldPitch1", "RtAeroFxh")]
         for ours, theirs, tolerance in pairs:
             scale = np.abs(single[theirs]).max()

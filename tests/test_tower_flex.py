@@ -210,8 +210,9 @@ def test_a_prescribed_rotor_on_the_flexible_tower_stays_steady():
 
     case_file = Path(__file__).resolve().parents[1] / "examples" / "iea15_fixed_steady" / "case.toml"
     sets = ["simulation.tmax=40", "environment.wind.speed=10", "turbines.T1.rotor_speed=5.69", "turbines.T1.pitch=0"]
-    sets.append('output.channels=["RtAeroFxh", "YawBrTDyp"]')
-    rigid = orcawind.simulate(orcawind.load_case(case_file, sets))["RtAeroFxh"][-50:].mean()
+    sets += ['output.channels=["RtAeroFxh", "YawBrTDyp"]', "turbines.T1.blade_flexible=false"]
+    rigid_tower = orcawind.load_case(case_file, [*sets, "turbines.T1.tower_flexible=false"])
+    rigid = orcawind.simulate(rigid_tower)["RtAeroFxh"][-50:].mean()
     for dt in (0.02, 0.005):
         flexible = sets + ["turbines.T1.tower_flexible=true", f"simulation.dt_turbine={dt}"]
         r = orcawind.simulate(orcawind.load_case(case_file, flexible))

@@ -42,8 +42,8 @@ CHANNELS = [
 ]  # fmt: skip
 ALSO = ["GenTq", "RtAeroMxh", "PtfmSway", "PtfmRoll", "TwrBsFxt", "TwrBsMyt"]  # shown, not targeted
 CONVERGENCE = ["PtfmSurge", "PtfmPitch", "RotSpeed", "GenPwr", "RtAeroFxh", "FAIRTEN1"]
-# the flexible turbine, as OpenFAST's ElastoDyn ran the references
-FLEXIBLE = ("turbines.T1.tower_flexible=true", "turbines.T1.blade_flexible=true")
+# the rigid turbine, for comparison (the default is the deck's flexible tower and blades, as OpenFAST ran it)
+RIGID = ("turbines.T1.tower_flexible=false", "turbines.T1.blade_flexible=false")
 
 
 def run(path: Path, *overrides: str) -> dict[str, np.ndarray]:
@@ -92,7 +92,7 @@ def section_case_b() -> tuple[str, dict]:
         "default": run(CASE_B_DEV),
         "paper": run(CASE_B_DEV, "simulation.turbine_loads=terminal", "simulation.kinematics=held"),
         "perturbed": run(CASE_B_DEV, "simulation.newton_tolerance=1e-6"),
-        "flexible": run(CASE_B_DEV, *FLEXIBLE),
+        "rigid": run(CASE_B_DEV, *RIGID),
     }
     ours = late(runs["default"], WINDOW)
     met = sum(
@@ -113,7 +113,7 @@ def section_case_b() -> tuple[str, dict]:
         "",
         "Other channels, for the record:",
         "",
-        comparison_table(ours, stats, ALSO, targeted=False),
+        comparison_table(ours, stats, [*ALSO, "OoPDefl1"], targeted=False),
         "",
         "### How much the statistics move when nothing physical changes",
         "",
@@ -134,16 +134,16 @@ def section_case_b() -> tuple[str, dict]:
         text.append(
             f"| {name} | {fmt(s0)} | {fmt(s1)} | {pct(relative(s1, s0))} | {fmt(s2)} | {pct(relative(s2, s0))} |"
         )
-    flexible = late(runs["flexible"], WINDOW)
+    rigid = late(runs["rigid"], WINDOW)
     text += [
         "",
-        "### With the flexible tower and blades (`tower_flexible`, `blade_flexible`; not yet the default)",
+        "### With a rigid tower and blades (`tower_flexible = false`, `blade_flexible = false`)",
         "",
-        "The deck's tower modes (fore-aft and side-to-side 1 and 2) and blade modes (flap 1 and 2, edge 1)",
-        "in libfast, as OpenFAST's ElastoDyn ran them.",
+        "The default runs the deck's tower modes (fore-aft and side-to-side 1 and 2, the tower's inertial",
+        "reaction coupled implicitly with the platform) and blade modes (flap 1 and 2, edge 1), as OpenFAST's",
+        "ElastoDyn ran them. Without them:",
         "",
-        comparison_table(flexible, stats, [*CHANNELS, "TwrBsFxt", "TwrBsMyt", "RtAeroMxh", "OoPDefl1"],
-                         targeted=False),
+        comparison_table(rigid, stats, [*CHANNELS, "TwrBsFxt", "TwrBsMyt", "RtAeroMxh"], targeted=False),
     ]
     return "\n".join(text), runs
 
@@ -191,12 +191,12 @@ def section_steady_and_decays() -> str:
 
 UNSTEADY = {  # label -> overrides of the deck's DBEMT_Mod 2 and UA_Mod 3
     "deck (DBEMT 2, B-L stall)": (),
-    "deck, flexible tower and blades": FLEXIBLE,
-    "flexible, dynamic stall off": (*FLEXIBLE, "turbines.T1.ua_mode=0"),
     "dynamic stall off": ("turbines.T1.ua_mode=0",),
     "Oye stall instead of B-L": ("turbines.T1.ua_mode=6",),
     "DBEMT off": ("turbines.T1.dbemt_mode=0",),
     "both off (quasi-steady BEM)": ("turbines.T1.dbemt_mode=0", "turbines.T1.ua_mode=0"),
+    "rigid tower and blades": RIGID,
+    "rigid, dynamic stall off": (*RIGID, "turbines.T1.ua_mode=0"),
 }
 
 
@@ -211,7 +211,7 @@ def section_unsteady() -> str:
         "## Unsteady aerodynamics on and off",
         "",
         "RtAeroFxh and RtAeroMxh (mean and std) in steady12 (t ≥ 400 s) and caseB_dev (t ≥ 200 s), with",
-        "each of libfast's unsteady models switched as named, on the rigid turbine unless named flexible;",
+        "each of libfast's unsteady models switched as named, on the flexible turbine unless named rigid;",
         "OpenFAST ran the deck's DBEMT_Mod 2, UA_Mod 3 with flexible tower and blades.",
         "",
         "| models | case | RtAeroFxh mean | Δ | std | Δ | RtAeroMxh mean | Δ | std | Δ |",

@@ -179,7 +179,8 @@ void check_model(const TurbineModel &m, int end_line) {
             if (!m.tower_dof[i]) continue;
             double sum = 0.0;
             for (double c : m.tower_modes[i]) sum += c;
-            if (std::fabs(sum - 1.0) > 1e-3) bad(std::string(names[i]) + ": the coefficients must add up to 1 (the top deflection)");
+            // 5e-3: decks print coefficients of hundreds to a few digits (the NREL 5 MW's SS2 sums to 0.999)
+            if (std::fabs(sum - 1.0) > 5e-3) bad(std::string(names[i]) + ": the coefficients must add up to 1 (the top deflection)");
         }
         for (double d : m.tower_damping)
             if (d < 0) bad("tower damping ratios must be >= 0");
@@ -199,7 +200,7 @@ void check_model(const TurbineModel &m, int end_line) {
             if (!m.blade_dof[i]) continue;
             double sum = 0.0;
             for (double c : m.blade_modes[i]) sum += c;
-            if (std::fabs(sum - 1.0) > 1e-3) bad(std::string(names[i]) + ": the coefficients must add up to 1 (the tip deflection)");
+            if (std::fabs(sum - 1.0) > 5e-3) bad(std::string(names[i]) + ": the coefficients must add up to 1 (the tip deflection)");
         }
         for (double d : m.blade_damping)
             if (d < 0) bad("blade_damping: the ratios must be >= 0");

@@ -59,13 +59,13 @@ OPTIONS = {
     "drivetrain_dof": Option("bool", None, "torsionally flexible shaft (ElastoDyn DrTrDOF)"),
     "tower_flexible": Option(
         "bool",
-        False,
+        True,
         "flexible tower: the deck's tower bending modes TwFADOF1/2, TwSSDOF1/2 (ElastoDyn), the rotor on the "
         "deflected top; false: rigid tower",
     ),
     "blade_flexible": Option(
         "bool",
-        False,
+        True,
         "flexible blades: the deck's blade modes FlapDOF1/2, EdgeDOF (ElastoDyn), the blade elements on the "
         "deflected blades; false: rigid blades",
     ),
@@ -112,9 +112,9 @@ def turbine_model(options: Mapping, case_dir: Path, dt: float, ctx: BackendConte
     if options.get("drivetrain_dof") is not None:
         model.drivetrain_dof = options["drivetrain_dof"]
     model.spin_reaction = options.get("spin_reaction", True)
-    if options.get("tower_flexible"):
+    if options.get("tower_flexible", True):
         model.tower_dof = model.deck_tower_dof
-    if options.get("blade_flexible"):
+    if options.get("blade_flexible", True):
         model.blade_dof = model.deck_blade_dof
     model.tower_inertial_loads = bool(options.get("tower_inertial_loads", True))
     if ctx is not None:
@@ -163,8 +163,10 @@ class BemTurbine:
         self._ref = np.zeros(3)
         self._target = np.zeros(6)  # the reference point's acceleration the last step went towards
         self.averaged = case.turbine_loads == "averaged"
+        # On a free body the host balances the tower's reaction implicitly; a prescribed one just takes it.
         sensitivity = self.lib.load_sensitivity(case.dt_global)
-        self._coupling = self._to_reference(sensitivity) if sensitivity.any() else None
+        free = case.body(self.body).motion is None
+        self._coupling = self._to_reference(sensitivity) if free and sensitivity.any() else None
 
     def _to_reference(self, matrix: np.ndarray) -> np.ndarray:
         """A 6x6 between the tower base's loads and acceleration (tower-base frame) moved to the body's
@@ -214,7 +216,9 @@ class BemTurbine:
 
     def loads(self) -> dict[str, np.ndarray]:
         held = self.lib.mean_loads if self.averaged else self.lib.loads
-        return {self.body: self._about_reference(held - self.lib.reaction)}
+        if self._coupling is not None:
+            held = held - self.lib.reaction  # in reactions() instead
+        return {self.body: self._about_reference(held)}
 
     def reactions(self) -> dict[str, np.ndarray]:
         """The elastic tower's inertial reaction at the step's end, less its part that follows the body's
