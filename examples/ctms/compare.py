@@ -145,7 +145,7 @@ def plot_layout(out: Path) -> None:
         state = BodyState(position=np.array([offset, 0.0, 0.0]))
         x = coupled_positions(mooring, {"platform": state})
         mooring.system.set_coupled(x, np.zeros_like(x))
-        mooring.system.statics(1e-9 * mooring.weight, 1000)
+        mooring.system.statics(1e-7 * mooring.weight, 1000)  # a drawing: to 1.3 N
         where = {pid: mooring.system.point_state(ids.index(pid))[0] for pid in ids}
         label = "at rest" if offset == 0 else "platform 20 m downwind"
         for ax in (whole, near):
