@@ -15,6 +15,7 @@ import pytest
 import scipy.linalg
 from conftest import moving_base_run, spectral_peak
 
+from orcawind.bodies import skew
 from orcawind.io.data import rosco_deck
 from orcawind.io.openfast import read_turbine_model
 from orcawind.libfast import Turbine
@@ -338,11 +339,10 @@ def test_the_floating_tower_mode_takes_the_platform_along(model, tmp_path):
 
     body = sim.system.bodies[0]
     mp = body.mass
-    skew = np.array([[0.0, -mp.cm[2], mp.cm[1]], [mp.cm[2], 0.0, -mp.cm[0]], [-mp.cm[1], mp.cm[0], 0.0]])
-    rigid = np.block([[mp.mass * np.eye(3), -mp.mass * skew], [mp.mass * skew, mp.about(np.zeros(3))]])
+    c = skew(mp.cm)
+    rigid = np.block([[mp.mass * np.eye(3), -mp.mass * c], [mp.mass * c, mp.about(np.zeros(3))]])
     hydro = body.added_mass - turbine.added_mass()[turbine.body]  # A_inf alone
-    x, y, z = turbine.position
-    lever = np.block([[np.eye(3), np.zeros((3, 3))], [np.array([[0, -z, y], [z, 0, -x], [-y, x, 0]]), np.eye(3)]])
+    lever = np.block([[np.eye(3), np.zeros((3, 3))], [skew(turbine.position), np.eye(3)]])
     fa = [0, 1]
     coupling = lever @ B[:, fa]
     mass = np.block([[rigid + hydro, coupling], [coupling.T, M[np.ix_(fa, fa)]]])

@@ -276,7 +276,7 @@ void Tower::step(double h, const Kinematics &k, const Forcing &f, double weight)
     if (!active_ || !(h > 0.0)) return;
     // Newmark, beta = 1/4, gamma = 1/2 (trapezoidal in the accelerations).
     const double c0 = 4.0 / (h * h), c1 = 4.0 / h, c2 = 2.0 / h;
-    Mat4 a = stiffness_(k) + c2 * damping_ + c0 * mass_;
+    Mat4 a = newmark_matrix_(k, h);
     Vec4 b = forcing_(k, f) + mass_ * (c0 * q_ + c1 * qd_ + qdd_) + damping_ * (c2 * q_ + qd_);
     mask_(a, b);
     const Eigen::PartialPivLU<Mat4> lu(a);
@@ -286,6 +286,10 @@ void Tower::step(double h, const Kinematics &k, const Forcing &f, double weight)
     qdd_ = qdd;
     q_ = q;
     propagate_(lu, h, weight, sq_, sqd_, sqdd_);
+}
+
+Mat4 Tower::newmark_matrix_(const Kinematics &k, double h) const {
+    return stiffness_(k) + (2.0 / h) * damping_ + (4.0 / (h * h)) * mass_;
 }
 
 template <class Solver>
@@ -312,7 +316,7 @@ void Tower::correct(const Vec6 &delta) {
 Mat6 Tower::load_sensitivity(double span, int count) const {
     if (!active_ || !inertial_loads_ || count < 1 || !(span > 0.0)) return Mat6::Zero();
     const double h = span / count;
-    Mat4 a = stiffness_(Kinematics{}) + (2.0 / h) * damping_ + (4.0 / (h * h)) * mass_;
+    Mat4 a = newmark_matrix_(Kinematics{}, h);
     Vec4 unused = Vec4::Zero();
     mask_(a, unused);
     const Eigen::PartialPivLU<Mat4> lu(a);

@@ -100,6 +100,7 @@ class Tower {
     Vec3 slope_(const Vec4 &v) const;
     Vec4 forcing_(const Kinematics &k, const Forcing &f) const;
     Mat4 stiffness_(const Kinematics &k) const;  // elastic plus geometric, for the apparent gravity
+    Mat4 newmark_matrix_(const Kinematics &k, double h) const;  // K + 2/h C + 4/h^2 M
     void mask_(Mat4 &a, Vec4 &b) const;  // inactive coordinates held at zero
     void update_momenta_();                // bt_ from p_ and h_
     // One Newmark sub-step of the sensitivities with the step's factorised matrix.

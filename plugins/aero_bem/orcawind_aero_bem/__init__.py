@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from orcawind import checkpoint
-from orcawind.bodies import BodyState, cross, rot_z
+from orcawind.bodies import BodyState, cross, rot_z, skew
 from orcawind.errors import OrcawindError
 from orcawind.io.data import resolve
 from orcawind.io.openfast import read_turbine_model
@@ -171,8 +171,7 @@ class BemTurbine:
     def _to_reference(self, matrix: np.ndarray) -> np.ndarray:
         """A 6x6 between the tower base's loads and acceleration (tower-base frame) moved to the body's
         reference point and the global axes, at rest."""
-        x, y, z = self.position
-        arm = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+        arm = skew(self.position)
         g = np.block([[self.heading, np.zeros((3, 3))], [arm @ self.heading, self.heading]])
         return g @ matrix @ g.T
 
