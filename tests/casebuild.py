@@ -38,6 +38,7 @@ def rotor_case(
     wind_extra: str = "",
     turbine_extra: str = "",
     tower_flexible: bool = False,
+    blade_flexible: bool = False,
 ) -> str:
     return f"""
 [simulation]
@@ -60,6 +61,6 @@ body = "platform"
 rotor_speed = {rpm}
 pitch = {pitch}
 tower_flexible = {str(tower_flexible).lower()}  # rigid by default: the rotor's own physics, against closed forms
-blade_flexible = false
+blade_flexible = {str(blade_flexible).lower()}
 {turbine_extra}
 """

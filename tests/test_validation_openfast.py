@@ -7,9 +7,10 @@ the aerodynamic loads are then compared. OpenFAST's blades are flexible (OoPDefl
 
 import json
 
+import numpy as np
 import pytest
 from casebuild import rotor_case, run_case
-from conftest import REFERENCE
+from conftest import REFERENCE, reference_series
 
 
 @pytest.fixture(scope="module")
@@ -37,3 +38,42 @@ def test_fixed_steady_rotor_loads(tmp_path, summary, speed):
     ):
         value = ours[name][last].mean()
         assert abs(value / ref[theirs]["mean"] - 1.0) < tolerance, (name, value, ref[theirs]["mean"])
+
+
+def once_per_revolution(azimuth_deg: np.ndarray, signal: np.ndarray) -> complex:
+    """The azimuth-locked first harmonic of a blade signal, as c + i s of c cos(psi) + s sin(psi)."""
+    psi = np.radians(azimuth_deg)
+    basis = np.column_stack([np.ones_like(psi), np.cos(psi), np.sin(psi)])
+    mean, c, s = np.linalg.lstsq(basis, signal, rcond=None)[0]
+    return complex(c, s)
+
+
+@pytest.mark.parametrize("speed", [8, 12, 18])
+def test_once_per_revolution_flap_moment(tmp_path, summary, speed):
+    """The flexible turbine on the fixed platform in sheared wind: the once-per-revolution part of blade 1's
+    flap moment at the root (RootMyc1), from the shear, the tilted shaft's skewed inflow, the tower's
+    potential flow and gravity, against OpenFAST's fixed_steady runs (t >= 200 s): amplitude within 5 %
+    and phase within 5 deg. DBEMT filters each element's induction over a revolution, so where the
+    skewed-wake correction is applied (to the filtered induction, as AeroDyn) shows here: on the
+    quasi-steady induction, before the filter, the amplitude was 27 % high at 8 m/s and 10 % at 12 m/s."""
+    ref = summary[f"fixed_steady_{speed}"]["stats"]
+    case = rotor_case(
+        float(speed),
+        rpm=ref["RotSpeed"]["mean"],
+        pitch=ref["BldPitch1"]["mean"],
+        tmax=100.0,
+        wind_extra="shear_exponent = 0.14",
+        tower_flexible=True,
+        blade_flexible=True,
+    )
+    ours = run_case(tmp_path, case)
+    late = ours["Time"] >= 40.0  # the start-up's blade vibration damped out
+    mine = once_per_revolution(ours["Azimuth"][late], ours["RootMyc1"][late])
+    openfast = reference_series(f"fixed_steady_{speed}")
+    window = openfast["Time"] >= 200.0
+    theirs = once_per_revolution(openfast["Azimuth"][window], openfast["RootMyc1"][window])
+    ratio, phase = abs(mine) / abs(theirs), np.degrees(np.angle(mine / theirs))
+    print(f"{speed} m/s: 1P RootMyc1 {abs(mine):.0f} kN m, OpenFAST {abs(theirs):.0f} ({100 * (ratio - 1):+.1f} %), "
+          f"phase {phase:+.1f} deg")
+    assert ratio == pytest.approx(1.0, abs=0.05)
+    assert abs(phase) < 5.0

@@ -249,10 +249,6 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
             el.phi_guess = ind.phi;
             iterations += ind.evaluations;
             double a = ind.a, ap = ind.ap;
-            if (skewed) {  // Pitt/Peters: more induction on the downwind side of the disc
-                const double chi = (0.6 * ind.a + 1.0) * skew;
-                a *= 1.0 + model_.bem.skew_factor * nd.radius / model_.tip_radius * std::tan(0.5 * chi) * downwind;
-            }
             induction_sum += ind.a;
             if (dbemt > 0) {
                 const double vx = el.inflow.vx, vy = el.inflow.vy;
@@ -272,6 +268,13 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
                 }
                 const bool flow = std::fabs(vx) > 1e-6 && std::fabs(vy) > 1e-6;
                 if (flow) a = -el.w[0] / vx, ap = el.w[1] / vy;
+            }
+            // Pitt/Peters: more induction on the downwind side of the disc. As AeroDyn, on the induction
+            // the dynamic wake filtered: the skewed wake's pattern is fixed in the disc, and a filter on
+            // the elements, which turn through it, would wash it out.
+            if (skewed) {
+                const double chi = (0.6 * a + 1.0) * skew;
+                a *= 1.0 + model_.bem.skew_factor * nd.radius / model_.tip_radius * std::tan(0.5 * chi) * downwind;
             }
             el.solution = a == ind.a && ap == ind.ap ? element_solution(el.inflow, polar, ind)
                                                      : solution_for_induction(el.inflow, polar, a, ap);
