@@ -356,3 +356,42 @@ def test_the_floating_tower_mode_takes_the_platform_along(model, tmp_path):
     assert peaks[True, 0.2] == pytest.approx(expected, rel=0.02)
     assert late < 1.0
     assert peaks[False, 0.2] < 0.8 * expected
+
+
+def resonance(time: np.ndarray, signal: np.ndarray, rotor_hz: float, lo: float = 0.25, hi: float = 0.6) -> float:
+    """The largest spectral peak of a signal (t >= 50 s) between lo and hi Hz, at least 0.012 Hz from every
+    harmonic of the rotor speed (those are forced, not resonant): Welch over 102.4 s windows, 8x padded."""
+    from scipy.signal import welch
+
+    late = time >= 50.0
+    dt = time[1] - time[0]
+    f, power = welch(signal[late] - signal[late].mean(), fs=1.0 / dt, nperseg=round(102.4 / dt), nfft=round(819.2 / dt))
+    keep = (f > lo) & (f < hi)
+    for k in range(1, 20):
+        keep &= np.abs(f - k * rotor_hz) > 0.012
+    return float(f[keep][np.argmax(power[keep])])
+
+
+@pytest.mark.parametrize("speed,rpm,pitch", [(8.0, 5.75, 0.0), (12.0, 7.56, 6.0), (18.0, 7.56, 14.5)])
+def test_tower_first_modes_in_operation_against_openfast(speed, rpm, pitch):
+    """The fixed-platform turbine under ROSCO in steady sheared wind for 300 s, from about the state
+    OpenFAST's fixed_steady runs started at: the resonance of the tower-top deflection fore-aft (TTDspFA)
+    and side-to-side (TTDspSS) within 3 % of OpenFAST's, that is of ElastoDyn's first tower modes with
+    the rotor free on its shaft and the blades and aerodynamics on. (A rotor held at a prescribed speed
+    turns with the nacelle and adds its spin inertia to the side-to-side mode: 3 % lower.)"""
+    from conftest import reference_series
+
+    import orcawind
+
+    example = Path(__file__).resolve().parents[1] / "examples" / "iea15_fixed_rosco" / "case.toml"
+    sets = [f"environment.wind.speed={speed}", f"turbines.T1.rotor_speed={rpm}", f"turbines.T1.pitch={pitch}",
+            "output.channels=['TTDspFA', 'TTDspSS']"]  # fmt: skip
+    ours = orcawind.simulate(orcawind.load_case(example, sets))
+    theirs = reference_series(f"fixed_steady_{speed:.0f}")
+    rotor_hz = theirs["RotSpeed"][theirs["Time"] >= 50.0].mean() / 60.0
+    for channel in ("TTDspFA", "TTDspSS"):
+        mine = resonance(ours["Time"], ours[channel], rotor_hz)
+        openfast = resonance(theirs["Time"], theirs[channel], rotor_hz)
+        change = 100 * (mine / openfast - 1)
+        print(f"{speed:.0f} m/s {channel}: {mine:.4f} Hz, OpenFAST {openfast:.4f} Hz ({change:+.1f} %)")
+        assert mine == pytest.approx(openfast, rel=0.03), channel

@@ -1,5 +1,6 @@
 #include "rotor.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace lf {
@@ -268,13 +269,15 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
                 }
                 const bool flow = std::fabs(vx) > 1e-6 && std::fabs(vy) > 1e-6;
                 if (flow) a = -el.w[0] / vx, ap = el.w[1] / vy;
+                a = std::clamp(a, -1.0, 1.5), ap = std::clamp(ap, -1.0, 1.0);  // AeroDyn's induction limits
             }
             // Pitt/Peters: more induction on the downwind side of the disc. As AeroDyn, on the induction
             // the dynamic wake filtered: the skewed wake's pattern is fixed in the disc, and a filter on
             // the elements, which turn through it, would wash it out.
             if (skewed) {
-                const double chi = (0.6 * a + 1.0) * skew;
-                a *= 1.0 + model_.bem.skew_factor * nd.radius / model_.tip_radius * std::tan(0.5 * chi) * downwind;
+                const double chi = (0.6 * a + 1.0) * skew;  // beyond 90 deg its tan(chi / 2) stays at 1, as AeroDyn's
+                const double tan_half = std::fabs(chi) > 0.5 * kPi ? std::copysign(1.0, chi) : std::tan(0.5 * chi);
+                a *= 1.0 + model_.bem.skew_factor * nd.radius / model_.tip_radius * tan_half * downwind;
             }
             el.solution = a == ind.a && ap == ind.ap ? element_solution(el.inflow, polar, ind)
                                                      : solution_for_induction(el.inflow, polar, a, ap);
