@@ -1,6 +1,7 @@
 """The flexible blades in libfast (ElastoDyn's flap 1, flap 2 and edge 1 modes per blade) against
 independent references: natural frequencies parked and at rated speed (a finite-element beam of the
-same distributed data, with the centrifugal tension; the IEA 15 MW documentation), the steady
+same distributed data, with the centrifugal tension; the IEA 15 MW documentation; ElastoDyn's, rung
+in OpenFAST's parked pitch decay), the steady
 deflection and root moment at rated wind (OpenFAST's fixed_steady_12), bit-identity with the DOFs off,
 and the model reader's refusal of malformed blade data."""
 
@@ -216,3 +217,49 @@ def test_malformed_blade_data_is_refused_with_the_line(iea_model, change, expect
     text = change(iea_model.to_text())
     with pytest.raises(LibfastError, match=r"line \d+: .*" + re.escape(expected)):
         Turbine(text)
+
+
+def test_parked_blade_modes_against_openfast_decay(tmp_path):
+    """OpenFAST's pitch decay (parked, feathered at 90 deg, still air and water, the platform released
+    from 5 deg pitch) rings the blades; feathered, the flap mode moves them in the rotor plane (IPDefl1)
+    and the edge mode out of it (OoPDefl1). The same decay here, blades and tower flexible: the largest
+    spectral peaks of IPDefl1 (0.45-0.65 Hz) and OoPDefl1 (0.6-0.95 Hz) within 3 % of OpenFAST's, that
+    is of ElastoDyn's first flap and edge modes at 0 rpm from the same blade file. (Its edge peak, 0.725
+    Hz, confirms the file's edge stiffness; the 0.642 Hz of the IEA report belongs to another model.)"""
+    from conftest import reference_series
+
+    import orcawind
+
+    text = (ROOT / "examples" / "volturnus_decay" / "case.toml").read_text()
+    text = text.replace("initial = [10.0, 0, 0, 0, 0, 0]", "initial = [0, 0, 0, 0, 5.0, 0]")
+    text = text.replace("[output]", """[environment.wind]
+speed = 0.0
+reference_height = 150.0
+
+[[turbines]]
+name = "T1"
+body = "platform"
+model = "rosco:IEA-15-240-RWT-UMaineSemi"
+rotor_speed = 0.0
+pitch = 90.0
+
+[output]""")
+    text = re.sub(r"channels = \[", 'channels = ["OoPDefl1", "IPDefl1", ', text)
+    path = tmp_path / "decay_pitch.toml"
+    path.write_text(text)
+    ours = orcawind.simulate(orcawind.load_case(path))
+    theirs = reference_series("decay_pitch")
+
+    def peak(r, channel: str, lo: float, hi: float) -> float:
+        from scipy.signal import welch
+
+        dt = r["Time"][1] - r["Time"][0]
+        x = r[channel] - r[channel].mean()
+        f, power = welch(x, fs=1.0 / dt, nperseg=round(102.4 / dt), nfft=round(819.2 / dt))
+        band = (f > lo) & (f < hi)
+        return float(f[band][np.argmax(power[band])])
+
+    for channel, mode, lo, hi in (("IPDefl1", "flap 1", 0.45, 0.65), ("OoPDefl1", "edge 1", 0.6, 0.95)):
+        mine, openfast = peak(ours, channel, lo, hi), peak(theirs, channel, lo, hi)
+        print(f"{mode} parked: {mine:.4f} Hz, OpenFAST {openfast:.4f} Hz ({100 * (mine / openfast - 1):+.1f} %)")
+        assert mine == pytest.approx(openfast, rel=0.03), mode
