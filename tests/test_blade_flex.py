@@ -126,16 +126,16 @@ def fixed_case(tmp_path, blades: bool) -> str:
     flexible, the blade channels recorded."""
     text = (ROOT / "examples" / "iea15_fixed_steady" / "case.toml").read_text()
     text = text.replace("tmax = 60.0", "tmax = 80.0")
-    text = re.sub(r"channels = \[", 'channels = ["OoPDefl1", "IPDefl1", "RootMyc1", ', text)
+    text = re.sub(r"channels = \[", 'channels = ["OoPDefl1", "IPDefl1", "RootMyc1", "TTDspFA", ', text)
     path = tmp_path / f"fixed_{blades}.toml"
     path.write_text(text)
     return str(path)
 
 
 def test_static_deflection_rated(tmp_path):
-    """Fixed platform, steady 12 m/s: the mean OoPDefl1 and RootMyc1 over the last 40 s against
-    OpenFAST's fixed_steady_12 (t >= 200 s) within 5 %, and the mean IPDefl1 (the in-plane deflection
-    of the aerodynamic torque, about -1.2 m) within 10 %."""
+    """Fixed platform, steady 12 m/s: the mean OoPDefl1, RootMyc1 and the tower-top deflection under the
+    rated thrust (TTDspFA) over the last 40 s against OpenFAST's fixed_steady_12 (t >= 200 s) within 5 %,
+    and the mean IPDefl1 (the in-plane deflection of the aerodynamic torque, about -1.2 m) within 10 %."""
     import orcawind
 
     stats = json.loads((REFERENCE / "summary.json").read_text())["fixed_steady_12"]["stats"]
@@ -143,7 +143,7 @@ def test_static_deflection_rated(tmp_path):
                                                            "turbines.T1.tower_flexible=true"])  # fmt: skip
     r = orcawind.simulate(case)
     late = r["Time"] >= 40.0
-    for name, tolerance in (("OoPDefl1", 0.05), ("RootMyc1", 0.05), ("IPDefl1", 0.10)):
+    for name, tolerance in (("OoPDefl1", 0.05), ("RootMyc1", 0.05), ("TTDspFA", 0.05), ("IPDefl1", 0.10)):
         ours, expected = float(np.mean(r[name][late])), stats[name]["mean"]
         print(f"{name}: libfast {ours:.3f}, OpenFAST {expected:.3f} ({100 * (ours / expected - 1):+.1f} %)")
         assert ours == pytest.approx(expected, rel=tolerance), name
