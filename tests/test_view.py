@@ -134,3 +134,24 @@ def test_the_view_draws_every_rotor_on_a_shared_hull(tmp_path):
         assert f"/world/hull/{name}/rotor" in timed
     t, lines = column(timed["/world/mooring"], "LineStrips3D:strips")
     assert len(lines[-1]) == 3
+
+
+def test_the_view_draws_every_hull_turbine_and_line_of_a_shared_mooring(tmp_path):
+    """examples/shared_mooring: two hulls 1500 m apart, each with its own turbine and two chains, and the
+    line they share: both hulls where the case puts them (moving with their own states), both rotors on
+    their hulls, and all five lines, the shared one spanning the gap between the hulls."""
+    rrd = tmp_path / "shared.rrd"
+    case = ROOT / "examples" / "shared_mooring" / "case.toml"
+    done = cli("run", str(case), "--tmax", "1", "--out", str(tmp_path / "shared.mcap"), "--rerun", str(rrd))
+    assert done.returncode == 0, done.stderr
+    static, timed = read_rrd(rrd)
+    for body, x in (("B1", 0.0), ("B2", 1500.0)):
+        assert f"/world/{body}/hull" in static
+        t, poses = column(timed[f"/world/{body}"], "Transform3D:translation")
+        assert abs(poses[-1][0][0] - x) < 5.0  # about its own place, not the other's
+    for turbine, body in (("T1", "B1"), ("T2", "B2")):
+        assert f"/world/{body}/{turbine}/tower" in static and f"/world/{body}/{turbine}/rotor" in timed
+    t, lines = column(timed["/world/mooring"], "LineStrips3D:strips")
+    assert len(lines[-1]) == 5 and all(len(s) == 51 for s in lines[-1])
+    spans = sorted(abs(s[-1][0] - s[0][0]) for s in lines[-1])
+    assert 1300.0 < spans[-1] < 1500.0  # the shared line, fairlead to fairlead
