@@ -11,11 +11,12 @@ import numpy as np
 
 from . import checkpoint as ckpt
 from .bodies import DOF_NAMES, DOF_UNITS, MOTION_NAMES, MOTION_UNITS, BodyState
-from .case import Case
+from .case import Body, Case
 from .errors import CaseError, DivergenceError, OrcawindError
 from .integrate import BodySystem, FreeBody, GeneralizedAlpha, RungeKutta4
 from .io.recording import Recorder, Recording
 from .plugins import Backend, BackendContext
+from .topology import connected_groups
 
 
 @dataclass
@@ -40,6 +41,16 @@ class Results:
 
 RUNAWAY_DISTANCE = 2000.0  # m: a free body this far from where it started has run away
 ITERATION_MATRIX_AGE = 1.0  # s of simulated time between updates of the backends' stiffness estimates
+
+
+@dataclass
+class BodyGroup:
+    """Free bodies the host solves together (orcawind.topology), the prescribed bodies coupled to them,
+    and the body backends acting on any of them."""
+
+    free: range  # indices into Simulation._free
+    prescribed: list[Body]
+    backends: list[Backend]
 
 
 class Observer(Protocol):
@@ -124,6 +135,7 @@ class Simulation:
                     "bodies",
                     f"the backend {type(backend).__name__} cannot act on a free body (it has no trial_loads)",
                 )
+        self._groups = self._body_groups()
         free = []
         for b in self._free:
             added = np.zeros((6, 6))
@@ -133,12 +145,29 @@ class Simulation:
             free.append(FreeBody(b.name, b.position, b.mass, added))
         q0 = np.concatenate([b.initial[:6] for b in self._free])
         qd0 = np.concatenate([b.initial[6:] for b in self._free])
-        self.system = BodySystem(free, q0, qd0)
+        self.system = BodySystem(free, q0, qd0, [len(group.free) for group in self._groups])
         if case.integrator == "rk4":
             self.integrator = RungeKutta4()
         else:
             self.integrator = GeneralizedAlpha(case.spectral_radius, case.newton_tolerance)
         self._held = [np.zeros(6) for _ in free]
+
+    def _body_groups(self) -> list[BodyGroup]:
+        """The free bodies in groups nothing couples (orcawind.topology), with the prescribed bodies and
+        the backends each group's loads need; self._free reordered so that each group's are consecutive."""
+        names = [b.name for b in self.case.bodies]
+        coupled = {id(b): getattr(b, "coupled_bodies", lambda: [names])() for _, b in self.body_backends}
+        groups, free = [], []
+        for component in connected_groups(names, [c for sets in coupled.values() for c in sets]):
+            members = [b for b in self._free if b.name in component]
+            if not members:
+                continue
+            prescribed = [b for b in self._prescribed if b.name in component]
+            backends = [b for _, b in self.body_backends if any(set(c) & set(component) for c in coupled[id(b)])]
+            groups.append(BodyGroup(range(len(free), len(free) + len(members)), prescribed, backends))
+            free += members
+        self._free = free
+        return groups
 
     def states(self, t: float) -> dict[str, BodyState]:
         out = {b.name: b.motion.state(t) for b in self.case.bodies if b.motion is not None}
@@ -147,21 +176,23 @@ class Simulation:
             out.update({b.name: st for b, st in zip(self._free, s.states(accelerations=True))})
         return out
 
-    def _forces(self, t: float, free_states: list[BodyState]) -> list[np.ndarray]:
-        """Gravity, the body backends at the trial states, and the held turbine loads."""
-        states = {b.name: b.motion.state(t) for b in self._prescribed}
-        states.update({b.name: st for b, st in zip(self._free, free_states)})
+    def _forces(self, t: float, group: int, free_states: list[BodyState]) -> list[np.ndarray]:
+        """Gravity, the body backends at the trial states, and the held turbine loads, on a group's bodies."""
+        members = self._groups[group]
+        bodies = [self._free[i] for i in members.free]
+        states = {b.name: b.motion.state(t) for b in members.prescribed}
+        states.update({b.name: st for b, st in zip(bodies, free_states)})
         out = []
-        for body, state, held in zip(self._free, free_states, self._held):
+        for body, state, i in zip(bodies, free_states, members.free):
             weight = body.mass.mass * self.case.gravity
             ax, ay, _ = (state.orientation @ body.mass.cm).tolist()  # the weight acts at the centre of mass
-            out.append(held + np.array([0.0, 0.0, -weight, -weight * ay, weight * ax, 0.0]))
-        for _, backend in self.body_backends:
+            out.append(self._held[i] + np.array([0.0, 0.0, -weight, -weight * ay, weight * ax, 0.0]))
+        for backend in members.backends:
             loads = backend.trial_loads(t, states)
-            for i, body in enumerate(self._free):
+            for k, body in enumerate(bodies):
                 load = loads.get(body.name)
                 if load is not None:
-                    out[i] += load
+                    out[k] += load
         return out
 
     def _linearization(self) -> tuple[np.ndarray, np.ndarray]:

@@ -22,8 +22,8 @@ import numpy as np
 from .bodies import BodyState, MassProperties
 from .errors import OrcawindError
 
-# (t, states) -> forces and moments on every free body about its reference point, global frame
-ForceFunction = Callable[[float, list[BodyState]], list[np.ndarray]]
+# (t, group, states of the group's bodies) -> forces and moments on each of them about its reference point, global
+ForceFunction = Callable[[float, int, list[BodyState]], list[np.ndarray]]
 
 
 class ConvergenceError(OrcawindError):
@@ -50,45 +50,63 @@ class FreeBody:
 
 
 class BodySystem:
-    """All free bodies stacked (q, qd, qdd of length 6 n), their state in arrays libhost shares."""
+    """All free bodies stacked (q, qd, qdd of length 6 n), their state in arrays libhost shares, in groups
+    that nothing couples (orcawind.topology): each group a libhost instance of its own on its slice of
+    the arrays, stepped by its own Newton iterations, so that no group's numbers depend on another's."""
 
-    def __init__(self, bodies: list[FreeBody], q0: np.ndarray, qd0: np.ndarray):
+    def __init__(self, bodies: list[FreeBody], q0: np.ndarray, qd0: np.ndarray, groups: list[int] | None = None):
+        """`groups`: how many bodies each group holds, the groups' bodies consecutive in `bodies`
+        (default one group of all)."""
         ffi, lib = self._ffi, self._lib = _host()
         n = len(bodies)
+        sizes = groups or [n]
+        if sum(sizes) != n or min(sizes) < 1:
+            raise OrcawindError(f"free bodies: groups of {sizes} bodies for {n} bodies")
+        starts = np.cumsum([0, *sizes]).tolist()
+        self.groups = [range(a, b) for a, b in zip(starts, starts[1:])]
         self.bodies = bodies
         self.q, self.qd, self.qdd = q0.astype(float).copy(), qd0.astype(float).copy(), np.zeros(6 * n)
         self.position, self.rotation = np.zeros((n, 3)), np.zeros((n, 3, 3))
         self.velocity, self.angular_velocity, self.angular_acceleration = (np.zeros((n, 3)) for _ in range(3))
         self.forces = np.zeros((n, 6))
         self.reactions = np.zeros((n, 6))  # held over a step, balanced with the inertia (lh_bind_reactions)
-        origin = np.concatenate([b.origin for b in bodies]).astype(float)
-        mass = np.array([b.mass.mass for b in bodies], float)
-        cm = np.concatenate([b.mass.cm for b in bodies]).astype(float)
-        inertia = np.concatenate([b.mass.about(np.zeros(3)).ravel() for b in bodies])
-        added = np.concatenate([np.asarray(b.added_mass, float).ravel() for b in bodies])
+        self._handles = [self._create(group) for group in self.groups]
+        self.failure: BaseException | None = None
+
+    def _create(self, group: range):
+        """A libhost instance for the group's bodies, bound to their slices of the arrays."""
+        ffi, lib = self._ffi, self._lib
+        members = [self.bodies[i] for i in group]
+        origin = np.concatenate([b.origin for b in members]).astype(float)
+        mass = np.array([b.mass.mass for b in members], float)
+        cm = np.concatenate([b.mass.cm for b in members]).astype(float)
+        inertia = np.concatenate([b.mass.about(np.zeros(3)).ravel() for b in members])
+        added = np.concatenate([np.asarray(b.added_mass, float).ravel() for b in members])
         error = ffi.new("char[]", 256)
-        handle = lib.lh_create(n, *(self._pointer(a) for a in (origin, mass, cm, inertia, added)), error, 256)
+        handle = lib.lh_create(len(group), *(self._pointer(a) for a in (origin, mass, cm, inertia, added)), error, 256)
         if handle == ffi.NULL:
             raise OrcawindError(f"free bodies: {ffi.string(error).decode()}")
-        self._handle = ffi.gc(handle, lib.lh_destroy)
-        arrays = (self.q, self.qd, self.qdd, self.position, self.rotation, self.velocity)
-        arrays += (self.angular_velocity, self.angular_acceleration, self.forces)
-        self.check(lib.lh_bind(self._handle, *(self._pointer(a) for a in arrays)))
-        self.check(lib.lh_bind_reactions(self._handle, self._pointer(self.reactions)))
-        self.check(lib.lh_place(self._handle))  # the states of (q0, qd0), before any loads
+        handle = ffi.gc(handle, lib.lh_destroy)
+        rows, dofs = slice(group.start, group.stop), slice(6 * group.start, 6 * group.stop)
+        arrays = (self.q[dofs], self.qd[dofs], self.qdd[dofs], self.position[rows], self.rotation[rows])
+        arrays += (self.velocity[rows], self.angular_velocity[rows], self.angular_acceleration[rows], self.forces[rows])
+        self.check(handle, lib.lh_bind(handle, *(self._pointer(a) for a in arrays)))
+        self.check(handle, lib.lh_bind_reactions(handle, self._pointer(self.reactions[rows])))
+        self.check(handle, lib.lh_place(handle))  # the states of (q0, qd0), before any loads
+        return handle
 
     def _pointer(self, array: np.ndarray):
         return self._ffi.cast("double*", self._ffi.from_buffer(array))
 
-    def check(self, status: int) -> None:
+    def check(self, handle, status: int) -> None:
         if status != 0:
-            message = self._ffi.string(self._lib.lh_last_error(self._handle)).decode()
+            message = self._ffi.string(self._lib.lh_last_error(handle)).decode()
             raise (ConvergenceError if status == 2 else OrcawindError)(message)
 
-    def states(self, accelerations: bool = False) -> list[BodyState]:
-        """The bodies as libhost last placed them (a trial state, or the committed one)."""
+    def states(self, accelerations: bool = False, group: int | None = None) -> list[BodyState]:
+        """The bodies (of one group, or all) as libhost last placed them (a trial state, or the committed one)."""
         out = []
-        for i in range(len(self.bodies)):
+        for i in range(len(self.bodies)) if group is None else self.groups[group]:
             s = BodyState(
                 self.position[i].copy(),
                 self.rotation[i].copy(),
@@ -102,25 +120,32 @@ class BodySystem:
             out.append(s)
         return out
 
-    def callback(self, forces: ForceFunction):
-        """The loads as a libhost callback; an exception is kept and raised after the call."""
-        self.failure: BaseException | None = None
+    def callbacks(self, forces: ForceFunction) -> list:
+        """The loads as one libhost callback per group; an exception is kept and raised after the call."""
+        self.failure = None
 
-        def call(_user, t: float) -> int:
-            try:
-                self.forces[:] = forces(t, self.states())
-                return 0
-            except BaseException as exc:  # noqa: BLE001 -- carried across the C frames
-                self.failure = exc
-                return 1
+        def callback(group: int):
+            rows = slice(self.groups[group].start, self.groups[group].stop)
 
-        return self._ffi.callback("lh_forces_fn", call)
+            def call(_user, t: float) -> int:
+                try:
+                    self.forces[rows] = forces(t, group, self.states(group=group))
+                    return 0
+                except BaseException as exc:  # noqa: BLE001 -- carried across the C frames
+                    self.failure = exc
+                    return 1
 
-    def call(self, function, *args) -> None:
-        status = function(self._handle, *args)
+            return self._ffi.callback("lh_forces_fn", call)
+
+        return [callback(g) for g in range(len(self.groups))]
+
+    def call(self, group: int, name: str, *args) -> None:
+        """libhost's function `name` on the group's instance, raising what its callback raised."""
+        handle = self._handles[group]
+        status = getattr(self._lib, name)(handle, *args)
         if self.failure is not None:
             raise self.failure
-        self.check(status)
+        self.check(handle, status)
 
     ARRAYS = (
         "q",
@@ -150,72 +175,106 @@ class BodySystem:
                 )
             target[...] = saved[name]  # in place: libhost holds pointers to these arrays
 
+    def block(self, matrix: np.ndarray, group: int) -> np.ndarray:
+        """The group's diagonal block of a (6 n) x (6 n) matrix, contiguous for libhost."""
+        dofs = slice(6 * self.groups[group].start, 6 * self.groups[group].stop)
+        return np.ascontiguousarray(matrix[dofs, dofs], float)
+
 
 class GeneralizedAlpha:
     """Chung & Hulbert (1993) with force averaging; spectral radius rho_inf in [0, 1] sets the
     high-frequency dissipation (1: none, second order either way). Modified Newton with an iteration
     matrix from the mass and the backends' stiffness and damping estimates; converged when the
     correction is below `tolerance` times the acceleration (2-norms), the evaluated state then being
-    the step's end."""
+    the step's end. Each group of bodies is stepped by itself (its own norm and iteration matrix)."""
 
     def __init__(self, rho_inf: float = 0.8, tolerance: float = 1e-4, max_iter: int = 20):
         self.rho_inf, self.tolerance, self.max_iter = rho_inf, tolerance, max_iter
-        self.iterations = 0
+        self.iterations = 0  # the most any group needed in the last step
+
+    def _set_scheme(self, system: BodySystem) -> None:
+        for group in range(len(system.groups)):
+            system.call(group, "lh_set_scheme", self.rho_inf, self.tolerance, self.max_iter)
 
     def start(self, system: BodySystem, t: float, forces: ForceFunction) -> None:
-        system.check(system._lib.lh_set_scheme(system._handle, self.rho_inf, self.tolerance, self.max_iter))
-        self._callback = system.callback(forces)
-        system.call(system._lib.lh_start, t, self._callback, system._ffi.NULL)
+        self._set_scheme(system)
+        self._callbacks = system.callbacks(forces)
+        for group, callback in enumerate(self._callbacks):
+            system.call(group, "lh_start", t, callback, system._ffi.NULL)
 
     def save(self, system: BodySystem) -> np.ndarray:
-        """What the scheme carries between steps besides the body arrays: libhost's force-averaging history."""
-        state = np.zeros(system._lib.lh_state_size(system._handle))
-        system.check(system._lib.lh_save_state(system._handle, system._pointer(state), len(state)))
-        return state
+        """What the scheme carries between steps besides the body arrays: libhost's force-averaging
+        history, every group's in turn."""
+        parts = []
+        for handle in system._handles:
+            state = np.zeros(system._lib.lh_state_size(handle))
+            system.check(handle, system._lib.lh_save_state(handle, system._pointer(state), len(state)))
+            parts.append(state)
+        return np.concatenate(parts)
 
     def resume(self, system: BodySystem, forces: ForceFunction, state: np.ndarray) -> None:
         """Continue from a saved state (in place of start): the body arrays already set."""
-        system.check(system._lib.lh_set_scheme(system._handle, self.rho_inf, self.tolerance, self.max_iter))
+        self._set_scheme(system)
+        sizes = [system._lib.lh_state_size(handle) for handle in system._handles]
+        if len(state) != sum(sizes):
+            raise OrcawindError(f"free bodies: a saved integrator state of {len(state)} values, expected {sum(sizes)}")
         state = np.ascontiguousarray(state, float)
-        system.check(system._lib.lh_restore_state(system._handle, system._pointer(state), len(state)))
-        self._callback = system.callback(forces)
+        for group, part in enumerate(np.split(state, np.cumsum(sizes)[:-1])):
+            system.call(group, "lh_restore_state", system._pointer(part), len(part))
+        self._callbacks = system.callbacks(forces)
 
     def step(
         self, system: BodySystem, t: float, h: float, forces: ForceFunction, stiffness: np.ndarray, damping: np.ndarray
     ) -> None:
-        k, c = np.ascontiguousarray(stiffness, float), np.ascontiguousarray(damping, float)
-        system.call(system._lib.lh_step, t, h, system._pointer(k), system._pointer(c), self._callback, system._ffi.NULL)
-        self.iterations = system._lib.lh_iterations(system._handle)
+        self.iterations = 0
+        for group, callback in enumerate(self._callbacks):
+            k, c = system.block(stiffness, group), system.block(damping, group)
+            system.call(group, "lh_step", t, h, system._pointer(k), system._pointer(c), callback, system._ffi.NULL)
+            self.iterations = max(self.iterations, system._lib.lh_iterations(system._handles[group]))
 
 
 class RungeKutta4:
-    """The classical explicit fourth-order scheme on (q, qd): the small-step reference."""
+    """The classical explicit fourth-order scheme on (q, qd): the small-step reference, each group of
+    bodies by itself."""
 
     iterations = 4
 
     def start(self, system: BodySystem, t: float, forces: ForceFunction) -> None:
-        self._callback = system.callback(forces)
-        self._accelerations(system, t, system.q.copy(), system.qd.copy())
+        self._callbacks = system.callbacks(forces)
+        for group in range(len(system.groups)):
+            dofs = self._dofs(system, group)
+            self._accelerations(system, group, t, system.q[dofs].copy(), system.qd[dofs].copy())
 
     def save(self, system: BodySystem) -> np.ndarray:
         return np.zeros(0)  # explicit: the body arrays are the whole state
 
     def resume(self, system: BodySystem, forces: ForceFunction, state: np.ndarray) -> None:
-        self._callback = system.callback(forces)
+        self._callbacks = system.callbacks(forces)
 
-    def _accelerations(self, system: BodySystem, t: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        system.q[:], system.qd[:] = q, qd
-        system.call(system._lib.lh_accelerations, t, self._callback, system._ffi.NULL)
-        return system.qdd.copy()
+    @staticmethod
+    def _dofs(system: BodySystem, group: int) -> slice:
+        return slice(6 * system.groups[group].start, 6 * system.groups[group].stop)
+
+    def _accelerations(self, system: BodySystem, group: int, t: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        dofs = self._dofs(system, group)
+        system.q[dofs], system.qd[dofs] = q, qd
+        system.call(group, "lh_accelerations", t, self._callbacks[group], system._ffi.NULL)
+        return system.qdd[dofs].copy()
 
     def step(
         self, system: BodySystem, t: float, h: float, forces: ForceFunction, stiffness: np.ndarray, damping: np.ndarray
     ) -> None:
-        q, v = system.q.copy(), system.qd.copy()
-        k1q, k1v = v, self._accelerations(system, t, q, v)
-        k2q, k2v = v + 0.5 * h * k1v, self._accelerations(system, t + 0.5 * h, q + 0.5 * h * k1q, v + 0.5 * h * k1v)
-        k3q, k3v = v + 0.5 * h * k2v, self._accelerations(system, t + 0.5 * h, q + 0.5 * h * k2q, v + 0.5 * h * k2v)
-        k4q, k4v = v + h * k3v, self._accelerations(system, t + h, q + h * k3q, v + h * k3v)
-        q_end = q + h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
-        v_end = v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
-        self._accelerations(system, t + h, q_end, v_end)  # leaves the end state and its accelerations bound
+        for group in range(len(system.groups)):
+            dofs = self._dofs(system, group)
+
+            def a(time: float, q: np.ndarray, v: np.ndarray, group: int = group) -> np.ndarray:
+                return self._accelerations(system, group, time, q, v)
+
+            q, v = system.q[dofs].copy(), system.qd[dofs].copy()
+            k1q, k1v = v, a(t, q, v)
+            k2q, k2v = v + 0.5 * h * k1v, a(t + 0.5 * h, q + 0.5 * h * k1q, v + 0.5 * h * k1v)
+            k3q, k3v = v + 0.5 * h * k2v, a(t + 0.5 * h, q + 0.5 * h * k2q, v + 0.5 * h * k2v)
+            k4q, k4v = v + h * k3v, a(t + h, q + h * k3q, v + h * k3v)
+            q_end = q + h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
+            v_end = v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+            a(t + h, q_end, v_end)  # leaves the end state and its accelerations bound

@@ -51,8 +51,8 @@ def test_libhost_refuses_bad_bodies_and_calls():
     assert lib.lh_step(ffi.NULL, 0.0, 0.1, zeros, zeros, ffi.NULL, ffi.NULL) != 0
     body = FreeBody("b", np.zeros(3), MassProperties(1e3, np.zeros(3), np.eye(3) * 1e3), np.zeros((6, 6)))
     system = BodySystem([body], np.zeros(6), np.zeros(6))
-    status = lib.lh_step(system._handle, 0.0, 0.1, zeros, zeros, ffi.NULL, ffi.NULL)
-    assert status == 1 and "callback" in ffi.string(lib.lh_last_error(system._handle)).decode()
+    status = lib.lh_step(system._handles[0], 0.0, 0.1, zeros, zeros, ffi.NULL, ffi.NULL)
+    assert status == 1 and "callback" in ffi.string(lib.lh_last_error(system._handles[0])).decode()
 
 
 def test_a_failing_load_callback_surfaces_as_the_python_error():
@@ -60,7 +60,7 @@ def test_a_failing_load_callback_surfaces_as_the_python_error():
     system = BodySystem([body], np.zeros(6), np.zeros(6))
     from orcawind.integrate import GeneralizedAlpha
 
-    def broken(t, states):
+    def broken(t, group, states):
         raise ValueError("the loads broke")
 
     with pytest.raises(ValueError, match="the loads broke"):
@@ -76,11 +76,11 @@ def test_libhost_reactions_are_forces_balanced_with_the_inertia():
     body = FreeBody("b", np.zeros(3), MassProperties(2e3, np.zeros(3), np.eye(3) * 5e3), np.zeros((6, 6)))
     system = BodySystem([body], np.zeros(6), np.zeros(6))
     system.reactions[0] = [4e3, 0.0, -2e3, 0.0, 1e4, 0.0]
-    GeneralizedAlpha().start(system, 0.0, lambda t, states: [np.zeros(6)])
+    GeneralizedAlpha().start(system, 0.0, lambda t, group, states: [np.zeros(6)])
     assert system.qdd[:3] == pytest.approx([2.0, 0.0, -1.0], rel=1e-12)
     assert system.qdd[4] == pytest.approx(2.0, rel=1e-12)
-    assert lib.lh_bind_reactions(system._handle, ffi.NULL) != 0
-    assert "reactions" in ffi.string(lib.lh_last_error(system._handle)).decode()
+    assert lib.lh_bind_reactions(system._handles[0], ffi.NULL) != 0
+    assert "reactions" in ffi.string(lib.lh_last_error(system._handles[0])).decode()
     system.reactions[0, 1] = np.nan
     with pytest.raises(OrcawindError, match="non-finite reactions"):
-        GeneralizedAlpha().start(system, 0.0, lambda t, states: [np.zeros(6)])
+        GeneralizedAlpha().start(system, 0.0, lambda t, group, states: [np.zeros(6)])

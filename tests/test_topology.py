@@ -65,27 +65,28 @@ def test_a_hull_half_a_wavelength_downstream_moves_in_antiphase(tmp_path):
 # --- two FOWTs, each on its own moorings or sharing a line (examples/shared_mooring) ------------------
 
 SHARED = ROOT / "examples" / "shared_mooring" / "case.toml"
-TIGHT = ["simulation.newton_tolerance=1e-9", "mooring.tolerance=1e-10"]  # both solves to near round-off
 LINES = {"B1": (1, 2, 5), "B2": (3, 4, 6)}  # independent.dat's chains of each hull; alone_*.dat's are 1, 2, 3
 
 
 def test_two_unconnected_fowts_run_as_two_single_ones():
     """The shared line replaced by a third anchored chain on each hull: one case with both hulls and
-    both turbines (ROSCO twice) gives what each hull and turbine gives alone, to round-off."""
-    common = ["simulation.tmax=40", *TIGHT]
+    both turbines (ROSCO twice) gives what each hull and turbine gives alone, bit for bit, in every
+    channel: nothing couples the hulls, so the host solves each by itself (orcawind.topology), and the
+    mooring each hull's chains by themselves, at the case's own Newton tolerances."""
+    common = ["simulation.tmax=40"]
     pair = orcawind.simulate(orcawind.load_case(SHARED, [*common, "mooring.file=independent.dat"]))
     for body, turbine in (("B1", "T1"), ("B2", "T2")):
         single = orcawind.simulate(orcawind.load_case(SHARED.parent / f"alone_{body}.toml", common))
-        # to 1e-8 of each channel's largest value: the host's Newton converges on both hulls at once, so the
-        # pair is not bit-for-bit the single runs (1e-9 with rigid turbines; their flexible towers' reactions
-        # in the joint solve give 1.8e-9); the turbine's channels to 1e-6, as ROSCO's demands cross the
-        # DISCON interface as float32 and a tiny difference can flip one rounding (1.2e-7)
-        pairs = [(f"{body}.{c}", c, 1e-8) for c in ("PtfmSurge", "PtfmPitch", "PtfmHeave", "PtfmYaw", "Wave1Elev")]
-        pairs += [(f"FAIRTEN{mine}", f"FAIRTEN{its}", 1e-8) for mine, its in zip(LINES[body], (1, 2, 3))]
-        pairs += [(f"{turbine}.{c}", c, 1e-6) for c in ("GenPwr", "RotSpeed", "BldPitch1", "RtAeroFxh")]
-        for ours, theirs, tolerance in pairs:
-            scale = np.abs(single[theirs]).max()
-            np.testing.assert_allclose(pair[ours], single[theirs], rtol=0, atol=tolerance * scale, err_msg=ours)
+        compared = set()
+        for theirs in single.channels:
+            if theirs[:7] in ("FAIRTEN", "ANCHTEN"):
+                ours = theirs[:7] + str(LINES[body][int(theirs[7:]) - 1])
+            else:
+                ours = next(c for c in (theirs, f"{body}.{theirs}", f"{turbine}.{theirs}") if c in pair.channels)
+            assert np.array_equal(pair[ours], single[theirs]), (ours, np.abs(pair[ours] - single[theirs]).max())
+            compared.add(theirs)
+        needed = {"PtfmSurge", "PtfmPitch", "PtfmYaw", "Wave1Elev", "FAIRTEN1", "GenPwr", "RotSpeed", "BldPitch1"}
+        assert needed <= compared and len(compared) > 70, sorted(compared)
 
 
 def fairlead(run, body: str, local: np.ndarray, origin: np.ndarray, late: np.ndarray) -> np.ndarray:

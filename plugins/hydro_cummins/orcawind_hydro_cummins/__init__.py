@@ -162,6 +162,10 @@ class Cummins:
         self._time = 0.0
 
     # --- the host's interface ------------------------------------------------------------------
+    def coupled_bodies(self) -> list[list[str]]:
+        """One body's own WAMIT data: it couples no other (orcawind.topology)."""
+        return [[self.body]]
+
     def added_mass(self) -> dict[str, np.ndarray]:
         return {self.body: self.added_mass_infinite}
 

@@ -4,7 +4,8 @@ Fixed points are anchors; Vessel, Coupled and BodyN points ride on bodies of the
 coordinates in the body frame, about its reference point); Free points are solved (connections,
 clump weights, buoys). The lines step with the host: every trial state of the host's Newton
 iterations is a trial step of the lines from the committed state, and the dynamic stiffness of the
-fairleads goes to the host's iteration matrix."""
+fairleads goes to the host's iteration matrix. Connected groups of lines and points are solved apart
+(groups.py); the bodies a group's points ride on are coupled (orcawind.topology)."""
 
 from __future__ import annotations
 
@@ -19,6 +20,7 @@ from orcawind.io.moordyn import MoorDynFile
 from orcawind.plugins import BackendContext, BackendSpec, hookimpl
 from orcawind.schema import Option
 
+from .groups import LineGroups
 from .moordyn_backend import OPTIONS as MOORDYN_OPTIONS
 from .moordyn_backend import MoorDyn
 from .native import (
@@ -29,7 +31,6 @@ from .native import (
     IMPLICIT,
     Environment,
     LineSpec,
-    LumpedSystem,
     MooringError,
     PointSpec,
 )
@@ -166,7 +167,18 @@ class Lumped:
             tuple(opts["friction"] or (md.option("mu_kT", 0.0), md.option("mu_kA", 0.0))),
             opts["slip_velocity"],
         )
-        self.system = LumpedSystem(env, points, lines)
+        paths = []
+        for k, winch in enumerate(opts["winches"]):
+            path = []
+            for point in winch["path"]:
+                if point != int(point) or int(point) not in md.points:
+                    raise ctx.error(f"winches[{k}].path", f"no point {point:g} in {path} (points: {ids})")
+                path.append(ids.index(int(point)))
+            if len(path) < 2:
+                raise ctx.error(f"winches[{k}].path", "expected the drum and the end at least")
+            paths.append(path)
+        rides = {ids.index(pid): body for pid, body in self.bodies.items()}
+        self.system = LineGroups(env, points, lines, rides, paths)
         substep = opts["substep"] or md.option("dtM", 1e-3)
         if opts["scheme"] == "explicit":
             self.system.set_scheme(EXPLICIT, substep, opts["tolerance"])
@@ -176,14 +188,7 @@ class Lumped:
                 raise ctx.error("pieces", f"{opts['pieces']} is more than max_pieces ({opts['max_pieces']})")
             self.system.set_splitting(opts["pieces"], opts["max_pieces"])
         self.winches = []
-        for k, winch in enumerate(opts["winches"]):
-            path = []
-            for point in winch["path"]:
-                if point != int(point) or int(point) not in md.points:
-                    raise ctx.error(f"winches[{k}].path", f"no point {point:g} in {path} (points: {ids})")
-                path.append(ids.index(int(point)))
-            if len(path) < 2:
-                raise ctx.error(f"winches[{k}].path", "expected the drum and the end at least")
+        for k, (winch, path) in enumerate(zip(opts["winches"], paths)):
             length = winch["length"] or sum(
                 np.linalg.norm(np.subtract(points[b].position, points[a].position)) for a, b in zip(path, path[1:])
             )
@@ -209,7 +214,7 @@ class Lumped:
         self._arms = {pid: self.local[pid].copy() for pid in self.coupled}
         self.weight = sum(line.length * (md.line_types[line.type].mass_per_length) for line in md.lines) * case.gravity
         self._time = 0.0
-        self._trial = None  # (t, positions, velocities) of the last trial step
+        self._trials: dict[int, tuple] = {}  # group -> (t, positions, velocities) of its last trial step
         self._loads: dict[str, np.ndarray] = {}
 
     @staticmethod
@@ -230,54 +235,76 @@ class Lumped:
         return out
 
     # --- the host's interface ------------------------------------------------------------------
-    def _kinematics(self, bodies: Mapping[str, BodyState]) -> tuple[np.ndarray, np.ndarray]:
-        x, v = np.zeros((len(self.coupled), 3)), np.zeros((len(self.coupled), 3))
-        for k, pid in enumerate(self.coupled):
+    def coupled_bodies(self) -> list[list[str]]:
+        """The bodies each group of lines and points rides on (orcawind.topology)."""
+        return [sorted(group.bodies) for group in self.system.groups if group.bodies]
+
+    def _kinematics(self, bodies: Mapping[str, BodyState], rows: list[int] | None = None):
+        """Positions and velocities of the coupled points (of the rows given, or all) for the bodies' states."""
+        rows = range(len(self.coupled)) if rows is None else rows
+        x, v = np.zeros((len(rows), 3)), np.zeros((len(rows), 3))
+        for k, row in enumerate(rows):
+            pid = self.coupled[row]
             s = bodies[self.bodies[pid]]
             arm = self._arms[pid] = s.orientation @ self.local[pid]
             x[k] = s.position + arm
             v[k] = s.velocity + cross(s.angular_velocity, arm)
         return x, v
 
-    def _body_loads(self, bodies: Mapping[str, BodyState]) -> dict[str, np.ndarray]:
-        forces = self.system.coupled_forces()
+    def _body_loads(self, bodies: Mapping[str, BodyState], forces: np.ndarray, rows: list[int]) -> dict:
+        """The loads on the bodies from the forces on the coupled points of the rows given."""
         out = {}
-        for k, pid in enumerate(self.coupled):
+        for force, row in zip(forces, rows):
+            pid = self.coupled[row]
             arm = bodies[self.bodies[pid]].orientation @ self.local[pid]
             load = out.setdefault(self.bodies[pid], np.zeros(6))
-            load[:3] += forces[k]
-            load[3:] += cross(arm, forces[k])
+            load[:3] += force
+            load[3:] += cross(arm, force)
         return out
+
+    def _all_loads(self, bodies: Mapping[str, BodyState]) -> dict[str, np.ndarray]:
+        return self._body_loads(bodies, self.system.coupled_forces(), list(range(len(self.coupled))))
+
+    def _statics(self) -> float:
+        """Every group's static equilibrium, each to 1e-9 of its own lines' weight (as if it were alone)."""
+        return max(group.system.statics(1e-9 * group.weight, 1000) for group in self.system.groups)
 
     def initialize(self, t0: float, bodies: Mapping[str, BodyState]) -> None:
         x, v = self._kinematics(bodies)
         self.system.set_coupled(x, v)
         if self.statics:
-            residual = self.system.statics(1e-9 * self.weight, 1000)
+            residual = self._statics()
             self._note(f"statics in {self.system.iterations} iterations, largest residual force {residual:.3g} N")
         self._time = t0
-        self._loads = self._body_loads(bodies)
+        self._loads = self._all_loads(bodies)
 
     def trial_loads(self, t: float, bodies: Mapping[str, BodyState]) -> dict[str, np.ndarray]:
+        """Trial steps of the groups whose points ride on the bodies given (the host's group of them)."""
         if t <= self._time:  # the committed state itself (an integrator's start)
             return self._loads
-        x, v = self._kinematics(bodies)
-        self.system.set_coupled(x, v)
-        self.system.step(t - self._time, commit=False)
-        self._trial = (t, x, v)
-        return self._body_loads(bodies)
+        out = {}
+        for g, group in enumerate(self.system.groups):
+            if group.bodies.isdisjoint(bodies):
+                continue
+            x, v = self._kinematics(bodies, group.rows)
+            group.system.set_coupled(x, v)
+            group.system.step(t - self._time, commit=False)
+            self._trials[g] = (t, x, v)
+            out.update(self._body_loads(bodies, group.system.coupled_forces(), group.rows))
+        return out
 
     def advance(self, t: float, bodies: Mapping[str, BodyState]) -> None:
-        x, v = self._kinematics(bodies)
-        trial = self._trial
-        if trial is not None and trial[0] == t and np.array_equal(trial[1], x) and np.array_equal(trial[2], v):
-            self.system.commit()  # the host's last trial was this state
-        else:
-            self.system.set_coupled(x, v)
-            self.system.step(t - self._time, commit=True)
-        self._trial = None
+        for g, group in enumerate(self.system.groups):
+            x, v = self._kinematics(bodies, group.rows)
+            trial = self._trials.get(g)
+            if trial is not None and trial[0] == t and np.array_equal(trial[1], x) and np.array_equal(trial[2], v):
+                group.system.commit()  # the host's last trial was this state
+            else:
+                group.system.set_coupled(x, v)
+                group.system.step(t - self._time, commit=True)
+        self._trials = {}
         self._time = t
-        self._loads = self._body_loads(bodies)
+        self._loads = self._all_loads(bodies)
 
     def linearization(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """Each body's 6 x 6 stiffness, from its fairleads' dynamic stiffness over a host step: a
@@ -320,12 +347,12 @@ class Lumped:
                 moved[body] = BodyState(base.position + dq[:3], euler_to_matrix(*dq[3:]) @ base.orientation, euler=None)
                 x, v = self._kinematics(moved)
                 self.system.set_coupled(x, 0.0 * v)
-                self.system.statics(1e-9 * self.weight, 1000)
-                loads.append(self._body_loads(moved)[body])
+                self._statics()
+                loads.append(self._all_loads(moved)[body])
             k[:, j] = -(loads[0] - loads[1]) / (2 * step)
         x, v = self._kinematics(bodies)
         self.system.set_coupled(x, 0.0 * v)
-        self.system.statics(1e-9 * self.weight, 1000)
+        self._statics()
         return k
 
     def checkpoint(self) -> bytes:
@@ -339,7 +366,7 @@ class Lumped:
         self._time = float(saved["time"])
         self._loads = {k[len("load.") :]: v for k, v in saved.items() if k.startswith("load.")}
         self._arms = {int(k[len("arm.") :]): v for k, v in saved.items() if k.startswith("arm.")}
-        self._trial = None
+        self._trials = {}
 
     def loads(self) -> dict[str, np.ndarray]:
         return self._loads

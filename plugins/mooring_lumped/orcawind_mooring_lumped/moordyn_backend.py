@@ -95,6 +95,10 @@ class MoorDyn:
         self._time, self._state = t0, (x, v)
         self._loads = {self.body: self._body_load(forces, arms)}
 
+    def coupled_bodies(self) -> list[list[str]]:
+        """One body's points, their loads held over each step (orcawind.topology)."""
+        return [[self.body]]
+
     def trial_loads(self, t: float, bodies: Mapping[str, BodyState]) -> dict[str, np.ndarray]:
         return self._loads  # held over the step
 
