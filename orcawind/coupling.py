@@ -136,16 +136,21 @@ class Simulation:
                     f"the backend {type(backend).__name__} cannot act on a free body (it has no trial_loads)",
                 )
         self._groups = self._body_groups()
-        free = []
-        for b in self._free:
-            added = np.zeros((6, 6))
-            for _, backend in self.body_backends + self.turbines:
-                if hasattr(backend, "added_mass"):
-                    added = added + backend.added_mass().get(b.name, 0.0)
-            free.append(FreeBody(b.name, b.position, b.mass, added))
+        index = {b.name: i for i, b in enumerate(self._free)}
+        coupling = np.zeros((6 * len(self._free), 6 * len(self._free)))  # added mass between bodies
+        own = [np.zeros((6, 6)) for _ in self._free]
+        for _, backend in self.body_backends + self.turbines:
+            for key, block in backend.added_mass().items() if hasattr(backend, "added_mass") else ():
+                if isinstance(key, tuple):  # (body a load acts on, body whose acceleration causes it)
+                    if key[0] in index and key[1] in index:
+                        i, j = index[key[0]], index[key[1]]
+                        coupling[6 * i : 6 * i + 6, 6 * j : 6 * j + 6] += block
+                elif key in index:
+                    own[index[key]] = own[index[key]] + block
+        free = [FreeBody(b.name, b.position, b.mass, added) for b, added in zip(self._free, own)]
         q0 = np.concatenate([b.initial[:6] for b in self._free])
         qd0 = np.concatenate([b.initial[6:] for b in self._free])
-        self.system = BodySystem(free, q0, qd0, [len(group.free) for group in self._groups])
+        self.system = BodySystem(free, q0, qd0, [len(group.free) for group in self._groups], coupling)
         if case.integrator == "rk4":
             self.integrator = RungeKutta4()
         else:
@@ -196,15 +201,18 @@ class Simulation:
         return out
 
     def _linearization(self) -> tuple[np.ndarray, np.ndarray]:
+        """The backends' stiffness and damping estimates: {body: (k, c)} blocks, and {(body, other): (k, c)}
+        for the load on a body per motion of another."""
         n = 6 * len(self._free)
+        index = {b.name: i for i, b in enumerate(self._free)}
         k, c = np.zeros((n, n)), np.zeros((n, n))
         for _, backend in self.body_backends:
             if hasattr(backend, "linearization"):
-                for name, (kb, cb) in backend.linearization().items():
-                    i = next((j for j, b in enumerate(self._free) if b.name == name), None)
-                    if i is not None:
-                        k[6 * i : 6 * i + 6, 6 * i : 6 * i + 6] += kb
-                        c[6 * i : 6 * i + 6, 6 * i : 6 * i + 6] += cb
+                for key, (kb, cb) in backend.linearization().items():
+                    i, j = (index.get(key[0]), index.get(key[1])) if isinstance(key, tuple) else (index.get(key),) * 2
+                    if i is not None and j is not None:
+                        k[6 * i : 6 * i + 6, 6 * j : 6 * j + 6] += kb
+                        c[6 * i : 6 * i + 6, 6 * j : 6 * j + 6] += cb
         return k, c
 
     def _hold_turbine_loads(self) -> None:

@@ -36,7 +36,13 @@ def _host() -> tuple[cffi.FFI, object]:
     block = re.search(r"/\* cffi-begin \*/(.*)/\* cffi-end \*/", (folder / "include" / "libhost.h").read_text(), re.S)
     ffi = cffi.FFI()
     ffi.cdef(block.group(1))
-    return ffi, ffi.dlopen(os.environ.get("ORCAWIND_LIBHOST") or str(folder / "libhost.so"))
+    path = os.environ.get("ORCAWIND_LIBHOST") or str(folder / "libhost.so")
+    lib = ffi.dlopen(path)
+    header = lib.LH_VERSION_MAJOR * 1000 + lib.LH_VERSION_MINOR
+    if lib.lh_version() != header:
+        found, wanted = divmod(lib.lh_version(), 1000), divmod(header, 1000)
+        raise OrcawindError(f"{path}: libhost {found[0]}.{found[1]}, this orcawind needs {wanted[0]}.{wanted[1]}")
+    return ffi, lib
 
 
 @dataclass
@@ -46,7 +52,7 @@ class FreeBody:
     name: str
     origin: np.ndarray  # reference point at rest, global
     mass: MassProperties  # body frame: cm and inertia relative to the reference point (the frame's origin)
-    added_mass: np.ndarray  # 6x6, global, constant (A_inf)
+    added_mass: np.ndarray  # 6x6, global, constant (A_inf): its own; between bodies see BodySystem
 
 
 class BodySystem:
@@ -54,9 +60,18 @@ class BodySystem:
     that nothing couples (orcawind.topology): each group a libhost instance of its own on its slice of
     the arrays, stepped by its own Newton iterations, so that no group's numbers depend on another's."""
 
-    def __init__(self, bodies: list[FreeBody], q0: np.ndarray, qd0: np.ndarray, groups: list[int] | None = None):
+    def __init__(
+        self,
+        bodies: list[FreeBody],
+        q0: np.ndarray,
+        qd0: np.ndarray,
+        groups: list[int] | None = None,
+        coupling: np.ndarray | None = None,
+    ):
         """`groups`: how many bodies each group holds, the groups' bodies consecutive in `bodies`
-        (default one group of all)."""
+        (default one group of all); `coupling`: the added mass between bodies, (6 n) x (6 n), global,
+        block (i, j) the force on body i per acceleration of body j (its diagonal blocks unused); it
+        must not join two groups."""
         ffi, lib = self._ffi, self._lib = _host()
         n = len(bodies)
         sizes = groups or [n]
@@ -70,6 +85,15 @@ class BodySystem:
         self.velocity, self.angular_velocity, self.angular_acceleration = (np.zeros((n, 3)) for _ in range(3))
         self.forces = np.zeros((n, 6))
         self.reactions = np.zeros((n, 6))  # held over a step, balanced with the inertia (lh_bind_reactions)
+        self.coupling = np.zeros((6 * n, 6 * n)) if coupling is None else np.asarray(coupling, float)
+        for group in self.groups:
+            dofs = slice(6 * group.start, 6 * group.stop)
+            inside = self.coupling[dofs].copy()
+            inside[:, dofs] = 0.0
+            if inside.any():
+                raise OrcawindError(
+                    f"free bodies: added mass between the group of {self.bodies[group.start].name} and another"
+                )
         self._handles = [self._create(group) for group in self.groups]
         self.failure: BaseException | None = None
 
@@ -81,7 +105,9 @@ class BodySystem:
         mass = np.array([b.mass.mass for b in members], float)
         cm = np.concatenate([b.mass.cm for b in members]).astype(float)
         inertia = np.concatenate([b.mass.about(np.zeros(3)).ravel() for b in members])
-        added = np.concatenate([np.asarray(b.added_mass, float).ravel() for b in members])
+        added = self.block(self.coupling, self.groups.index(group))
+        for k, body in enumerate(members):
+            added[6 * k : 6 * k + 6, 6 * k : 6 * k + 6] = body.added_mass
         error = ffi.new("char[]", 256)
         handle = lib.lh_create(len(group), *(self._pointer(a) for a in (origin, mass, cm, inertia, added)), error, 256)
         if handle == ffi.NULL:

@@ -15,6 +15,10 @@
  *   lh_destroy
  *
  * Every call returns an lh_status; errors are kept per instance (lh_last_error).
+ *
+ * Versions: 0.2 (this one) takes the full (6 count)^2 added-mass matrix in lh_create, so that bodies
+ * coupled hydrodynamically (multi-body WAMIT data) carry their cross terms, and adds lh_version;
+ * 0.1 took 36 values per body.
  */
 #ifndef LIBHOST_H
 #define LIBHOST_H
@@ -24,6 +28,12 @@ extern "C" {
 #endif
 
 /* cffi-begin */
+#define LH_VERSION_MAJOR 0
+#define LH_VERSION_MINOR 2
+
+/* LH_VERSION_MAJOR * 1000 + LH_VERSION_MINOR of the library itself (to check it matches this header). */
+int lh_version(void);
+
 typedef enum { LH_OK = 0, LH_ERR_ARGUMENT = 1, LH_ERR_NOT_CONVERGED = 2, LH_ERR_CALLBACK = 3 } lh_status;
 
 /* Fill the bound forces for the bound trial states at time t; non-zero stops the step. */
@@ -33,7 +43,8 @@ typedef struct lh_bodies lh_bodies;
 
 /* count bodies: the reference point at rest (3 each, global), mass (kg), cm (3 each, body frame,
  * from the reference point), inertia (9 each, row-major, about the reference point, body frame),
- * added mass (36 each, row-major, global). */
+ * added mass ((6 count)^2, row-major, global, constant: each body's own 6 x 6 block on the diagonal,
+ * block (i, j) the force on body i per acceleration of body j, as multi-body WAMIT data give). */
 lh_bodies* lh_create(int count, const double* origin, const double* mass, const double* cm, const double* inertia,
                      const double* added_mass, char* error, int error_size);
 void lh_destroy(lh_bodies* bodies);

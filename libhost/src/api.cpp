@@ -30,6 +30,8 @@ int guarded(lh_bodies* b, F&& body) {
 
 }  // namespace
 
+LH_EXPORT int lh_version(void) { return LH_VERSION_MAJOR * 1000 + LH_VERSION_MINOR; }
+
 LH_EXPORT lh_bodies* lh_create(int count, const double* origin, const double* mass, const double* cm,
                                const double* inertia, const double* added_mass, char* error, int error_size) {
     try {

@@ -50,6 +50,9 @@ Bodies::Bodies(int count, const double* origin, const double* mass, const double
                const double* added)
     : n_(6 * count) {
     if (count < 1) throw std::invalid_argument("at least one body expected");
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> all(added, n_, n_);
+    if (!all.allFinite()) throw std::invalid_argument("non-finite added mass");
+    coupling_ = all;
     for (int b = 0; b < count; ++b) {
         const std::string what = "body " + std::to_string(b + 1) + ": ";
         if (!(mass[b] > 0)) throw std::invalid_argument(what + "the mass must be > 0");
@@ -57,8 +60,9 @@ Bodies::Bodies(int count, const double* origin, const double* mass, const double
         body.origin = Vec3(origin + 3 * b);
         const Vec3 c(cm + 3 * b);
         body.inertia = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(inertia + 9 * b);
-        body.added = Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(added + 36 * b);
-        if (!body.origin.allFinite() || !c.allFinite() || !body.inertia.allFinite() || !body.added.allFinite())
+        body.added = all.block<6, 6>(6 * b, 6 * b);
+        coupling_.block<6, 6>(6 * b, 6 * b).setZero();
+        if (!body.origin.allFinite() || !c.allFinite() || !body.inertia.allFinite())
             throw std::invalid_argument(what + "non-finite mass properties");
         body.first_moment = mass[b] * c;
         body.spatial.setZero();
@@ -68,6 +72,7 @@ Bodies::Bodies(int count, const double* origin, const double* mass, const double
         body.spatial.bottomRightCorner<3, 3>() = body.inertia;
         bodies_.push_back(body);
     }
+    coupled_ = !coupling_.isZero(0.0);
     kin_.resize(count);
     for (Eigen::MatrixXd* m : {&mt_, &mt0_, &jacobian_}) m->setZero(n_, n_);
     for (Eigen::VectorXd* v : {&f_, &f0_, &q0_, &qd0_, &a0_, &a_, &q_trial_, &qd_trial_, &q_known_, &qd_known_,
@@ -129,6 +134,16 @@ void Bodies::evaluate(double t, const Eigen::VectorXd& q, const Eigen::VectorXd&
         mt_.block<6, 6>(6 * b, 6 * b) = mt;
         f_.segment<6>(6 * b) = f;
     }
+    if (!coupled_) return;
+    // body j's acceleration in body i's equations: a_j and its angular acceleration E_j qdd + dE_j/dt qd
+    for (std::size_t i = 0; i < bodies_.size(); ++i)
+        for (std::size_t j = 0; j < bodies_.size(); ++j) {
+            if (i == j) continue;
+            const Mat6 a = coupling_.block<6, 6>(6 * i, 6 * j);
+            mt_.block<6, 3>(6 * i, 6 * j) = a.leftCols<3>();
+            mt_.block<6, 3>(6 * i, 6 * j + 3) = a.rightCols<3>() * kin_[j].rates;
+            f_.segment<6>(6 * i) -= a.rightCols<3>() * (kin_[j].rates_dot * qd.segment<3>(6 * j + 3));
+        }
 }
 
 void Bodies::write_angular_acceleration(const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) {

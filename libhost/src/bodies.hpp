@@ -25,7 +25,7 @@ struct Body {
     Mat6 spatial;       // rigid-body mass matrix about the reference point, body frame
     Vec3 first_moment;  // m c, body frame
     Mat3 inertia;       // about the reference point, body frame
-    Mat6 added;         // global, constant
+    Mat6 added;         // its own block of the added mass: global, constant
     // (Mt, f) with Mt qdd = f for the loads `force` about the reference point
     void equations(const Vec6& qd, const Kinematics& k, const Vec6& force, Mat6& mt, Vec6& f) const;
 };
@@ -64,6 +64,8 @@ private:
     int max_iterations_ = 20, iterations_ = 0;
     bool started_ = false;
     std::vector<Kinematics> kin_;
+    Eigen::MatrixXd coupling_;  // the added mass between bodies: lh_create's matrix off its diagonal blocks
+    bool coupled_ = false;      // any of it non-zero
     Eigen::MatrixXd mt_, mt0_, jacobian_;
     Eigen::VectorXd f_, f0_, q0_, qd0_, a0_, a_, q_trial_, qd_trial_, q_known_, qd_known_, history_, delta_, work_;
     Eigen::VectorXd r_, r0_;  // the held reactions of this step and the last

@@ -1,7 +1,8 @@
 """WAMIT output files (.1, .3, .hst), redimensionalised as the WAMIT manual (ch. 4) defines:
 added mass rho L^k, damping rho omega L^k, hydrostatics rho g L^k', excitation rho g L^m per unit
 wave amplitude, with k = 3 + (number of rotational indices), k' = 2 + (that number), m = 2 for forces
-and 3 for moments. A period of -1 stands for zero frequency, 0 for infinite frequency."""
+and 3 for moments. A period of -1 stands for zero frequency, 0 for infinite frequency. Multi-body data
+(NBody > 1) number the DOFs 1 .. 6 NBody, body k's six from 6 (k - 1) + 1: `dofs` says how many."""
 
 from __future__ import annotations
 
@@ -57,23 +58,30 @@ class Radiation:
     """A(omega), B(omega) for 0 < omega < inf, and the zero- and infinite-frequency added mass."""
 
     omega: np.ndarray  # rad/s, increasing
-    added_mass: np.ndarray  # (n, 6, 6) kg, kg m, kg m^2
-    damping: np.ndarray  # (n, 6, 6)
+    added_mass: np.ndarray  # (n, dofs, dofs) kg, kg m, kg m^2
+    damping: np.ndarray  # (n, dofs, dofs)
     added_mass_zero: np.ndarray | None
     added_mass_infinite: np.ndarray
 
 
-def read_radiation(path: Path, rho: float, ulen: float = 1.0) -> Radiation:
+def radiation_dofs(path: Path) -> int:
+    """How many DOFs a .1 file's data have: 6 NBody, from its largest DOF index."""
     rows = _rows(path, (4, 5), "added-mass and damping (.1)")
-    scale = np.array([[ulen ** (3 + _rotational(i) + _rotational(j)) for j in range(6)] for i in range(6)])
+    largest = max(max(v[1], v[2]) for _, v in rows)
+    return 6 * max(1, int(np.ceil(largest / 6)))
+
+
+def read_radiation(path: Path, rho: float, ulen: float = 1.0, dofs: int = 6) -> Radiation:
+    rows = _rows(path, (4, 5), "added-mass and damping (.1)")
+    scale = np.array([[ulen ** (3 + _rotational(i) + _rotational(j)) for j in range(dofs)] for i in range(dofs)])
     zero = inf = None
     by_period: dict[float, tuple[np.ndarray, np.ndarray]] = {}
     for line, v in rows:
-        period, i, j = v[0], _index(v[1], path, line), _index(v[2], path, line)
+        period, i, j = v[0], _index(v[1], path, line, dofs), _index(v[2], path, line, dofs)
         if period == -1.0 or period == 0.0:
             target = zero if period == -1.0 else inf
             if target is None:
-                target = np.zeros((6, 6))
+                target = np.zeros((dofs, dofs))
                 if period == -1.0:
                     zero = target
                 else:
@@ -84,7 +92,7 @@ def read_radiation(path: Path, rho: float, ulen: float = 1.0) -> Radiation:
             raise DeckError(
                 str(path), f"expected period > 0 with added mass and damping, got '{' '.join(map(str, v))}'", line
             )
-        a, b = by_period.setdefault(period, (np.zeros((6, 6)), np.zeros((6, 6))))
+        a, b = by_period.setdefault(period, (np.zeros((dofs, dofs)), np.zeros((dofs, dofs))))
         omega = 2 * np.pi / period
         a[i, j] = v[3] * rho * scale[i, j]
         b[i, j] = v[4] * rho * omega * scale[i, j]
@@ -108,10 +116,10 @@ class Excitation:
 
     omega: np.ndarray  # (n,) rad/s, increasing
     heading: np.ndarray  # (m,) rad, increasing
-    force: np.ndarray  # (n, m, 6) complex
+    force: np.ndarray  # (n, m, dofs) complex
 
     def at(self, omega: np.ndarray, heading: float) -> np.ndarray:
-        """(len(omega), 6) complex, linear in frequency and heading; zero outside the frequency range."""
+        """(len(omega), dofs) complex, linear in frequency and heading; zero outside the frequency range."""
         h = np.degrees(heading)
         deg = np.degrees(self.heading)
         j = int(np.clip(np.searchsorted(deg, h) - 1, 0, len(deg) - 2)) if len(deg) > 1 else 0
@@ -120,26 +128,26 @@ class Excitation:
             table = (1 - f) * self.force[:, j, :] + f * self.force[:, j + 1, :]
         else:
             table = self.force[:, 0, :]
-        out = np.zeros((len(omega), 6), dtype=complex)
-        for k in range(6):
+        out = np.zeros((len(omega), table.shape[1]), dtype=complex)
+        for k in range(table.shape[1]):
             out[:, k] = np.interp(omega, self.omega, table[:, k].real, left=0.0, right=0.0) + 1j * np.interp(
                 omega, self.omega, table[:, k].imag, left=0.0, right=0.0
             )
         return out
 
 
-def read_excitation(path: Path, rho: float, g: float, ulen: float = 1.0) -> Excitation:
+def read_excitation(path: Path, rho: float, g: float, ulen: float = 1.0, dofs: int = 6) -> Excitation:
     rows = _rows(path, (7,), "excitation (.3)")
     table: dict[tuple[float, float], np.ndarray] = {}
     for line, v in rows:
-        period, heading, i = v[0], v[1], _index(v[2], path, line)
+        period, heading, i = v[0], v[1], _index(v[2], path, line, dofs)
         if period <= 0:
             continue  # zero/infinite-frequency rows carry no excitation
         scale = rho * g * ulen ** (2 + _rotational(i))
-        table.setdefault((period, heading), np.zeros(6, dtype=complex))[i] = (v[5] + 1j * v[6]) * scale
+        table.setdefault((period, heading), np.zeros(dofs, dtype=complex))[i] = (v[5] + 1j * v[6]) * scale
     periods = sorted({p for p, _ in table}, reverse=True)
     headings = sorted({h for _, h in table})
-    force = np.zeros((len(periods), len(headings), 6), dtype=complex)
+    force = np.zeros((len(periods), len(headings), dofs), dtype=complex)
     for a, p in enumerate(periods):
         for b, h in enumerate(headings):
             if (p, h) not in table:
@@ -151,11 +159,11 @@ def read_excitation(path: Path, rho: float, g: float, ulen: float = 1.0) -> Exci
     return Excitation(np.array([2 * np.pi / p for p in periods]), np.radians(headings), force)
 
 
-def read_hydrostatics(path: Path, rho: float, g: float, ulen: float = 1.0) -> np.ndarray:
+def read_hydrostatics(path: Path, rho: float, g: float, ulen: float = 1.0, dofs: int = 6) -> np.ndarray:
     rows = _rows(path, (3,), "hydrostatics (.hst)")
-    c = np.zeros((6, 6))
+    c = np.zeros((dofs, dofs))
     for line, v in rows:
-        i, j = _index(v[0], path, line), _index(v[1], path, line)
+        i, j = _index(v[0], path, line, dofs), _index(v[1], path, line, dofs)
         c[i, j] = v[2] * rho * g * ulen ** (2 + _rotational(i) + _rotational(j))
     return c
 

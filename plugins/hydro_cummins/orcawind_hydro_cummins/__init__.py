@@ -5,7 +5,13 @@
 K(tau) = 2/pi integral B(omega) cos(omega tau) domega (Cummins 1962; Ogilvie 1964). A_inf goes to
 the host's mass matrix (`added_mass`); the rest are the loads. First-order excitation comes from the
 same wave components as the elevation. HydroDyn's additional AddF0, AddCLin, AddBLin and AddBQuad
-are applied about the platform reference point."""
+are applied about the platform reference point.
+
+Bodies are independent by default (each its own WAMIT data, the deck's). Several bodies may instead
+share one multi-body WAMIT set (NBody > 1: .1, .3, .hst with 6 NBody DOFs; option `wamit`, each body
+its index `wamit_body`): a body's rows of it then couple it to every body its cross terms (A(inf),
+B(omega), hydrostatics) are non-zero for, through the added mass, the radiation memory of their
+velocities and the hydrostatics of their motion; those bodies form one group in the host."""
 
 from __future__ import annotations
 
@@ -19,7 +25,7 @@ from orcawind.bodies import BodyState
 from orcawind.errors import DeckError, OrcawindError
 from orcawind.io.data import resolve
 from orcawind.io.openfast import DeckFile
-from orcawind.io.wamit import read_excitation, read_hydrostatics, read_qtf, read_radiation
+from orcawind.io.wamit import radiation_dofs, read_excitation, read_hydrostatics, read_qtf, read_radiation
 from orcawind.plugins import BackendContext, BackendSpec, hookimpl
 from orcawind.schema import Option
 
@@ -32,6 +38,14 @@ OPTIONS = {
         "rosco:IEA-15-240-RWT-UMaineSemi",
         "OpenFAST deck whose HydroDyn file and WAMIT data to use: `rosco:NAME` or a .fst path relative to the case",
     ),
+    "wamit": Option(
+        "string",
+        None,
+        "a multi-body WAMIT set (NBody > 1) to take the radiation, hydrostatics and excitation from instead of "
+        "the deck's PotFile: its root (the .1, .3, .hst files without their extension) relative to the case; "
+        "the bodies naming it are coupled by its cross terms; each body's excitation refers to its own position",
+    ),
+    "wamit_body": Option("integer", 1, "which of the `wamit` set's bodies this one is (1 .. NBody)", positive=True),
     "radiation_tmax": Option(
         "number", None, "length of the radiation kernel; default HydroDyn's RdtnTMax", "s", positive=True
     ),
@@ -105,15 +119,28 @@ class Cummins:
         hd = DeckFile(DeckFile(fst_path).file("HydroFile"))
         rho, g = case.water_density, case.gravity
         ulen = hd.number("WAMITULEN")
-        root = Path(hd.path.parent / hd.string("PotFile"))
-        radiation = read_radiation(root.with_suffix(".1"), rho, ulen)
-        self.added_mass_infinite = radiation.added_mass_infinite
-        self.hydrostatics = read_hydrostatics(root.with_suffix(".hst"), rho, g, ulen) + np.diag(opts["extra_stiffness"])
+        root = deck_root = Path(hd.path.parent / hd.string("PotFile"))
+        if opts["wamit"]:
+            root = resolve(opts["wamit"], ctx.case_dir)
+            if not root.with_suffix(".1").is_file():
+                raise ctx.error("wamit", f"no WAMIT file {str(root.with_suffix('.1'))!r}")
+        dofs = radiation_dofs(root.with_suffix(".1")) if opts["wamit"] else 6
+        if 6 * opts["wamit_body"] > dofs:
+            raise ctx.error("wamit_body", f"{opts['wamit_body']}, but {root}.1 holds {dofs // 6} bodies")
+        radiation = read_radiation(root.with_suffix(".1"), rho, ulen, dofs)
+        hydrostatics = read_hydrostatics(root.with_suffix(".hst"), rho, g, ulen, dofs)
+        mine = slice(6 * opts["wamit_body"] - 6, 6 * opts["wamit_body"])
+        self.members = self._members(ctx, root, dofs, radiation, hydrostatics, mine)
+        self.columns = np.concatenate([np.arange(6 * k, 6 * k + 6) for k in self.members.values()])
+        self.own = slice(6 * list(self.members).index(self.body), 6 * list(self.members).index(self.body) + 6)
+        self.added_mass_infinite = radiation.added_mass_infinite[mine][:, self.columns]
+        self.hydrostatics = hydrostatics[mine][:, self.columns]  # on the motion of every body it couples
+        self.hydrostatics[:, self.own] += np.diag(opts["extra_stiffness"])
         self.volume = hd.number("PtfmVol0")
         self.cob = np.array([hd.number("PtfmCOBxt"), hd.number("PtfmCOByt")])
         self.buoyancy = rho * g * self.volume * np.array([0.0, 0.0, 1.0, self.cob[1], -self.cob[0], 0.0])
         self.preload = np.array([float(hd.lines[hd.find("AddF0") + k].split()[0]) for k in range(6)])
-        self.hydrostatics = self.hydrostatics + matrix_after(hd, "AddCLin")
+        self.hydrostatics[:, self.own] += matrix_after(hd, "AddCLin")
         damping = opts["additional_damping"]
         self.linear_damping = (matrix_after(hd, "AddBLin") if damping else np.zeros((6, 6))) + np.diag(
             opts["extra_damping"]
@@ -124,13 +151,18 @@ class Cummins:
         self.h = case.dt_global
         tmax = opts["radiation_tmax"] or hd.number("RdtnTMax")
         kernel = retardation_kernel(
-            radiation.omega, radiation.damping, self.h * np.arange(int(np.ceil(tmax / self.h)) + 1)
+            radiation.omega,
+            radiation.damping[:, mine][:, :, self.columns],
+            self.h * np.arange(int(np.ceil(tmax / self.h)) + 1),
         )
-        self._instant = 0.5 * self.h * kernel[0]  # the current velocity's weight
-        self._velocity_damping = self.linear_damping + self._instant
+        self._instant = 0.5 * self.h * kernel[0]  # the current velocity's weight (of every body it couples)
+        self._velocity_damping = self._instant.copy()
+        self._velocity_damping[:, self.own] = self.linear_damping + self._instant[:, self.own]
         self._constant = self.buoyancy + self.preload
         markov = markov_parameters(kernel, self.h)
         if opts["radiation"] == "state-space":
+            if len(self.members) > 1:
+                raise ctx.error("radiation", "state-space serves a body its WAMIT data couple to no other")
             self.memory = StateSpace(markov, opts["radiation_states"], opts["radiation_fit_tolerance"])
             if not self.memory.stable:
                 raise ctx.error("radiation_states", f"the {self.memory.states}-state realization is unstable")
@@ -142,9 +174,9 @@ class Cummins:
         # the sea as it passes this body's reference point (another body elsewhere sees it earlier or later)
         depth = DeckFile(fst_path).number("WtrDpth")
         self.waves = case.waves.seen_from(float(self.origin[0]), float(self.origin[1]), depth, g)
-        excitation = read_excitation(root.with_suffix(".3"), rho, g, ulen) if opts["excitation"] else None
-        first = excitation.at(self.waves.omega, self.waves.direction) if excitation is not None else None
-        drift, qtf_file = self._drift_mode(opts["drift"], hd, root)
+        excitation = read_excitation(root.with_suffix(".3"), rho, g, ulen, dofs) if opts["excitation"] else None
+        first = excitation.at(self.waves.omega, self.waves.direction)[:, mine] if excitation is not None else None
+        drift, qtf_file = self._drift_mode(opts["drift"], hd, deck_root)  # the deck's own second-order data
         qtf = read_qtf(qtf_file, rho, g, ulen, np.degrees(self.waves.direction)) if drift != "none" else None
         band = opts["difference_band"] or self._difference_band(fst_path)
         try:
@@ -155,7 +187,7 @@ class Cummins:
         except OrcawindError as exc:
             raise ctx.error("drift", str(exc)) from None
         self._wave_loads = loads
-        self._velocity_now = np.zeros(6)
+        self._velocity_now = np.zeros(len(self.columns))  # of every body it couples
         self._past = np.zeros(6)
         self._load = np.zeros(6)
         self._last_trial = (np.nan, None, None, None)
@@ -163,20 +195,33 @@ class Cummins:
 
     # --- the host's interface ------------------------------------------------------------------
     def coupled_bodies(self) -> list[list[str]]:
-        """One body's own WAMIT data: it couples no other (orcawind.topology)."""
-        return [[self.body]]
+        """This body and those its WAMIT data couple it to (orcawind.topology)."""
+        return [list(self.members)]
 
-    def added_mass(self) -> dict[str, np.ndarray]:
-        return {self.body: self.added_mass_infinite}
+    def added_mass(self) -> dict:
+        return {self.body: self.added_mass_infinite[:, self.own], **self._cross(self.added_mass_infinite)}
 
-    def linearization(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    def linearization(self) -> dict:
         """Stiffness and damping estimates for the implicit solver's iteration matrix."""
-        damping = self.linear_damping + 2.0 * self.quadratic_damping * np.abs(self._velocity_now)[None, :]
-        return {self.body: (self.hydrostatics, damping + self._instant)}
+        own = self.own
+        damping = self.linear_damping + 2.0 * self.quadratic_damping * np.abs(self._velocity_now[own])[None, :]
+        cross = {key: (k, self._cross(self._instant)[key]) for key, k in self._cross(self.hydrostatics).items()}
+        return {self.body: (self.hydrostatics[:, own], damping + self._instant[:, own]), **cross}
+
+    def _cross(self, rows: np.ndarray) -> dict[tuple[str, str], np.ndarray]:
+        """The blocks of this body's rows (6 x 6 per body it couples) on the other bodies' motion."""
+        names = list(self.members)
+        return {(self.body, name): rows[:, 6 * i : 6 * i + 6] for i, name in enumerate(names) if name != self.body}
+
+    def _motion(self, bodies: Mapping[str, BodyState]) -> tuple[np.ndarray, np.ndarray]:
+        """Displacements and velocities of every body it couples, this one's among them."""
+        states = [(bodies[name], self.origins[name]) for name in self.members]
+        q = np.concatenate([state.dofs(origin) for state, origin in states])
+        return q, np.concatenate([self._velocity(state) for state, _ in states])
 
     def initialize(self, t0: float, bodies: Mapping[str, BodyState]) -> None:
         self._time = t0
-        self._velocity_now = self._velocity(bodies[self.body])
+        self._velocity_now = self._motion(bodies)[1]
         self.memory.reset(self._velocity_now)
         self._past = np.zeros(6)  # no motion before t0
         self._load = self.trial_loads(t0, bodies)[self.body]
@@ -184,19 +229,17 @@ class Cummins:
 
     def trial_loads(self, t: float, bodies: Mapping[str, BodyState]) -> dict[str, np.ndarray]:
         """Loads at time t (within the current step) for trial body states, without committing them."""
-        state = bodies[self.body]
-        q = state.dofs(self.origin)
-        u = self._velocity(state)
+        q, u = self._motion(bodies)
         load = self._wave(t)[1:] + self._constant - self.hydrostatics @ q - self._velocity_damping @ u - self._past
-        load -= self.quadratic_damping @ (np.abs(u) * u)
+        own = u[self.own]
+        load -= self.quadratic_damping @ (np.abs(own) * own)
         self._last_trial = (t, q, u, load)
         return {self.body: load}
 
     def advance(self, t: float, bodies: Mapping[str, BodyState]) -> None:
-        state = bodies[self.body]
-        u = self._velocity(state)
-        t_trial, q, u_trial, load = self._last_trial  # the integrator's last trial is usually the end state
-        if t_trial != t or not (np.array_equal(u, u_trial) and np.array_equal(state.dofs(self.origin), q)):
+        q, u = self._motion(bodies)
+        t_trial, q_trial, u_trial, load = self._last_trial  # the integrator's last trial is usually the end state
+        if t_trial != t or not (np.array_equal(u, u_trial) and np.array_equal(q, q_trial)):
             load = self.trial_loads(t, bodies)[self.body]
         self._load = load
         self._velocity_now = u
@@ -228,6 +271,39 @@ class Cummins:
         pass
 
     # --- parts ---------------------------------------------------------------------------------
+    def _members(self, ctx: BackendContext, root: Path, dofs: int, radiation, hydrostatics, mine: slice) -> dict:
+        """{case body: its index in the WAMIT set} of this body and every body its rows couple it to,
+        in the set's order: the bodies whose terms in its rows are not all zero."""
+        coupled = [
+            k
+            for k in range(dofs // 6)
+            if k == mine.start // 6
+            or any(
+                np.any(m[..., mine, 6 * k : 6 * k + 6] != 0)
+                for m in (radiation.added_mass_infinite, radiation.damping, radiation.added_mass, hydrostatics)
+            )
+        ]
+        sharing = {mine.start // 6: self.body}  # WAMIT body index -> the case body taking it
+        for body in ctx.case.bodies:
+            hydro = body.hydro
+            if body.name == self.body or hydro is None or hydro.spec.name != "cummins" or not hydro.options["wamit"]:
+                continue
+            if resolve(hydro.options["wamit"], ctx.case_dir) != root:
+                continue
+            k = hydro.options["wamit_body"] - 1
+            if k in sharing:
+                raise ctx.error("wamit_body", f"{k + 1} is both {sharing[k]!r} and {body.name!r} of {root}")
+            sharing[k] = body.name
+        members = {}
+        for k in coupled:
+            if k not in sharing:
+                raise ctx.error("wamit", f"{root}.1 couples body {k + 1} to this one, but no body of the case is it")
+            if ctx.case.body(sharing[k]).motion is not None:
+                raise ctx.error("wamit", f"{sharing[k]!r}, coupled to this one by {root}.1, must be free")
+            members[sharing[k]] = k
+        self.origins = {name: ctx.case.body(name).position for name in members}
+        return members
+
     @staticmethod
     def _velocity(state: BodyState) -> np.ndarray:
         return np.concatenate([state.velocity, state.angular_velocity])

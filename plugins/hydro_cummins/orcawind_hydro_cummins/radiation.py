@@ -14,16 +14,19 @@ MAX_STATES = 240  # beyond this a realization costs more per step than the direc
 
 
 def retardation_kernel(omega: np.ndarray, damping: np.ndarray, tau: np.ndarray) -> np.ndarray:
-    """K(tau) (len(tau), 6, 6) by the cosine transform of B(omega), B linear between the WAMIT
-    frequencies and to zero at omega = 0, truncated at the highest frequency."""
+    """K(tau) (len(tau), rows, columns) by the cosine transform of B(omega) (n, rows, columns: a body's
+    6 x 6, or its rows of multi-body data), B linear between the WAMIT frequencies and to zero at
+    omega = 0, truncated at the highest frequency."""
+    _, rows, columns = damping.shape
     fine = np.linspace(0.0, omega[-1], 4000)
     b = np.stack(
-        [np.interp(fine, np.r_[0.0, omega], np.r_[0.0, damping[:, i, j]]) for i in range(6) for j in range(6)], axis=1
-    )  # (n, 36)
+        [np.interp(fine, np.r_[0.0, omega], np.r_[0.0, damping[:, i, j]]) for i in range(rows) for j in range(columns)],
+        axis=1,
+    )  # (n, rows columns)
     weights = np.full(len(fine), fine[1] - fine[0])
     weights[[0, -1]] *= 0.5
     cosine = np.cos(np.outer(tau, fine)) * weights  # (len(tau), n)
-    return (2 / np.pi * cosine @ b).reshape(len(tau), 6, 6)
+    return (2 / np.pi * cosine @ b).reshape(len(tau), rows, columns)
 
 
 def markov_parameters(kernel: np.ndarray, h: float) -> np.ndarray:
@@ -37,9 +40,9 @@ class Convolution:
     """The past as a direct sum over a ring of the last N velocities."""
 
     def __init__(self, markov: np.ndarray):
-        n = len(markov)
-        self._weights = markov.transpose(1, 0, 2).reshape(6, 6 * n)  # [i, (k, j)]
-        self._ring = np.zeros((2 * n, 6))  # every velocity written twice, so the last N are one slice
+        n, rows, columns = markov.shape
+        self._weights = markov.transpose(1, 0, 2).reshape(rows, columns * n)  # [i, (k, j)]
+        self._ring = np.zeros((2 * n, columns))  # every velocity written twice, so the last N are one slice
         self._n, self._at = n, 0
 
     def reset(self, u: np.ndarray) -> None:
