@@ -202,9 +202,9 @@ class BodySystem:
             target[...] = saved[name]  # in place: libhost holds pointers to these arrays
 
     def block(self, matrix: np.ndarray, group: int) -> np.ndarray:
-        """The group's diagonal block of a (6 n) x (6 n) matrix, contiguous for libhost."""
+        """The group's diagonal block of a (6 n) x (6 n) matrix, a contiguous copy for libhost."""
         dofs = slice(6 * self.groups[group].start, 6 * self.groups[group].stop)
-        return np.ascontiguousarray(matrix[dofs, dofs], float)
+        return np.array(matrix[dofs, dofs], float)
 
 
 class GeneralizedAlpha:

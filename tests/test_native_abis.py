@@ -84,3 +84,31 @@ def test_libhost_reactions_are_forces_balanced_with_the_inertia():
     system.reactions[0, 1] = np.nan
     with pytest.raises(OrcawindError, match="non-finite reactions"):
         GeneralizedAlpha().start(system, 0.0, lambda t, group, states: [np.zeros(6)])
+
+
+def test_libhost_couples_two_bodies_through_their_cross_added_mass():
+    """Two bodies at rest, an added mass between them (lh_create's full (6 n)^2 matrix): the start's
+    accelerations solve [[M1 + A11, A12], [A21, M2 + A22]] a = F (numpy, to 1e-12); the version matches
+    the header's; a cross block that would join two groups is refused."""
+    from orcawind.integrate import GeneralizedAlpha
+
+    ffi, lib = _host()
+    assert lib.lh_version() == lib.LH_VERSION_MAJOR * 1000 + lib.LH_VERSION_MINOR == 2
+    rng = np.random.default_rng(4)
+    inertia = [np.diag([3e3, 4e3, 5e3]), np.diag([2e3, 6e3, 7e3])]
+    bodies = [FreeBody(f"b{k}", np.zeros(3), MassProperties(m, np.zeros(3), i), np.eye(6) * 50.0)
+              for k, (m, i) in enumerate(zip((1e3, 2e3), inertia))]  # fmt: skip
+    cross = rng.uniform(-30.0, 30.0, (6, 6))
+    coupling = np.zeros((12, 12))
+    coupling[:6, 6:], coupling[6:, :6] = cross, cross.T
+    system = BodySystem(bodies, np.zeros(12), np.zeros(12), coupling=coupling)
+    force = rng.uniform(-1e3, 1e3, (2, 6))
+    GeneralizedAlpha().start(system, 0.0, lambda t, group, states: list(force))
+    mass = np.zeros((12, 12))
+    for k, (m, i) in enumerate(zip((1e3, 2e3), inertia)):
+        mass[6 * k : 6 * k + 3, 6 * k : 6 * k + 3] = m * np.eye(3)
+        mass[6 * k + 3 : 6 * k + 6, 6 * k + 3 : 6 * k + 6] = i
+    expected = np.linalg.solve(mass + np.eye(12) * 50.0 + coupling, force.ravel())
+    np.testing.assert_allclose(system.qdd, expected, rtol=1e-12, atol=1e-12 * np.abs(expected).max())
+    with pytest.raises(OrcawindError, match="added mass between"):
+        BodySystem(bodies, np.zeros(12), np.zeros(12), groups=[1, 1], coupling=coupling)
