@@ -298,7 +298,7 @@ class Cummins:
         for k in coupled:
             if k not in sharing:
                 raise ctx.error("wamit", f"{root}.1 couples body {k + 1} to this one, but no body of the case is it")
-            if ctx.case.body(sharing[k]).motion is not None:
+            if sharing[k] != self.body and ctx.case.body(sharing[k]).motion is not None:
                 raise ctx.error("wamit", f"{sharing[k]!r}, coupled to this one by {root}.1, must be free")
             members[sharing[k]] = k
         self.origins = {name: ctx.case.body(name).position for name in members}
