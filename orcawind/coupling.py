@@ -69,7 +69,8 @@ class Simulation:
        (simulation.kinematics; "held": the state at t_n, the paper's one-step lag; prescribed bodies:
        their state at t_{n+1}); its loads (sub-step mean or terminal) are then held over the step;
     2. the free bodies advance to t_{n+1} (generalized-alpha or RK4), hydrodynamics evaluated at
-       the trial states inside the step;
+       the trial states inside the step, each group that nothing couples to another by itself
+       (orcawind.topology);
     3. the body backends (hydro, ...) commit t_{n+1}."""
 
     def __init__(self, case: Case):

@@ -32,14 +32,14 @@ SHORT = ["simulation.tmax=40", "environment.wind.duration=120", "output.channels
 LF_ERR_STATE, LF_ERR_ARGUMENT = 5, 6
 
 
-def halves(overrides, folder: Path, every: float | None = None):
+def halves(overrides, folder: Path, every: float | None = None, file: Path = CASE_B):
     """The straight run, and the first half + checkpoint + restore into a new Simulation + second half."""
-    case = orcawind.load_case(CASE_B, overrides)
+    case = orcawind.load_case(file, overrides)
     straight = Simulation(case).run()
     first_sim = Simulation(case)
     first = first_sim.run(until=case.tmax / 2, checkpoint=folder / "half.ckpt", checkpoint_every=every)
     first_sim.finalize()
-    second_sim = Simulation(orcawind.load_case(CASE_B, overrides))
+    second_sim = Simulation(orcawind.load_case(file, overrides))
     second_sim.restore(folder / "half.ckpt")
     return straight, first, second_sim.run()
 
@@ -65,6 +65,18 @@ def test_restart_with_flexible_tower_and_blades_is_bit_identical(tmp_path):
 
 def test_restart_with_moordyn_is_bit_identical(tmp_path):
     assert_identical(*halves([*SHORT, "mooring.backend=moordyn"], tmp_path))
+
+
+def test_restart_of_two_unconnected_fowts_is_bit_identical(tmp_path):
+    """Two hulls on their own chains (examples/shared_mooring, independent.dat): two groups of bodies in
+    the host and two of lines in the mooring, each group's state saved and restored."""
+    shared = ROOT / "examples" / "shared_mooring" / "case.toml"
+    overrides = ["simulation.tmax=20", "mooring.file=independent.dat", "output.channels=[]"]
+    straight, first, second = halves(overrides, tmp_path, file=shared)
+    sim = Simulation(orcawind.load_case(shared, overrides))
+    assert len(sim.system.groups) == 2 and len(sim.body_backends[-1][1].system.groups) == 2
+    sim.finalize()
+    assert_identical(straight, first, second)
 
 
 @pytest.mark.slow

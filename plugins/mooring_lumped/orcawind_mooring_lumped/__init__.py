@@ -167,16 +167,14 @@ class Lumped:
             tuple(opts["friction"] or (md.option("mu_kT", 0.0), md.option("mu_kA", 0.0))),
             opts["slip_velocity"],
         )
-        paths = []
+        paths = []  # each winch's points, by index
         for k, winch in enumerate(opts["winches"]):
-            path = []
             for point in winch["path"]:
                 if point != int(point) or int(point) not in md.points:
                     raise ctx.error(f"winches[{k}].path", f"no point {point:g} in {path} (points: {ids})")
-                path.append(ids.index(int(point)))
-            if len(path) < 2:
+            if len(winch["path"]) < 2:
                 raise ctx.error(f"winches[{k}].path", "expected the drum and the end at least")
-            paths.append(path)
+            paths.append([ids.index(int(point)) for point in winch["path"]])
         rides = {ids.index(pid): body for pid, body in self.bodies.items()}
         self.system = LineGroups(env, points, lines, rides, paths)
         substep = opts["substep"] or md.option("dtM", 1e-3)
@@ -188,13 +186,13 @@ class Lumped:
                 raise ctx.error("pieces", f"{opts['pieces']} is more than max_pieces ({opts['max_pieces']})")
             self.system.set_splitting(opts["pieces"], opts["max_pieces"])
         self.winches = []
-        for k, (winch, path) in enumerate(zip(opts["winches"], paths)):
+        for k, (winch, route) in enumerate(zip(opts["winches"], paths)):
             length = winch["length"] or sum(
-                np.linalg.norm(np.subtract(points[b].position, points[a].position)) for a, b in zip(path, path[1:])
+                np.linalg.norm(np.subtract(points[b].position, points[a].position)) for a, b in zip(route, route[1:])
             )
             value = winch["rate"] if winch["mode"] == "payout" else winch["tension"]
             try:
-                index = self.system.add_winch(path, winch["mode"], winch["ea"], winch["damping"], length, value)
+                index = self.system.add_winch(route, winch["mode"], winch["ea"], winch["damping"], length, value)
             except MooringError as exc:
                 raise ctx.error(f"winches[{k}]", str(exc)) from None
             self.winches.append(index)
