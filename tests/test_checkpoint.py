@@ -71,7 +71,7 @@ def test_restart_of_two_unconnected_fowts_is_bit_identical(tmp_path):
     """Two hulls on their own chains (examples/shared_mooring, independent.dat): two groups of bodies in
     the host and two of lines in the mooring, each group's state saved and restored."""
     shared = ROOT / "examples" / "shared_mooring" / "case.toml"
-    overrides = ["simulation.tmax=20", "mooring.file=independent.dat", "output.channels=[]"]
+    overrides = ["simulation.tmax=20", "mooring.file=independent.dat"]
     straight, first, second = halves(overrides, tmp_path, file=shared)
     sim = Simulation(orcawind.load_case(shared, overrides))
     assert len(sim.system.groups) == 2 and len(sim.body_backends[-1][1].system.groups) == 2
