@@ -94,18 +94,18 @@ class BodySystem:
                 raise OrcawindError(
                     f"free bodies: added mass between the group of {self.bodies[group.start].name} and another"
                 )
-        self._handles = [self._create(group) for group in self.groups]
+        self._handles = [self._create(g) for g in range(len(self.groups))]
         self.failure: BaseException | None = None
 
-    def _create(self, group: range):
-        """A libhost instance for the group's bodies, bound to their slices of the arrays."""
-        ffi, lib = self._ffi, self._lib
+    def _create(self, g: int):
+        """A libhost instance for group g's bodies, bound to their slices of the arrays."""
+        ffi, lib, group = self._ffi, self._lib, self.groups[g]
         members = [self.bodies[i] for i in group]
         origin = np.concatenate([b.origin for b in members]).astype(float)
         mass = np.array([b.mass.mass for b in members], float)
         cm = np.concatenate([b.mass.cm for b in members]).astype(float)
         inertia = np.concatenate([b.mass.about(np.zeros(3)).ravel() for b in members])
-        added = self.block(self.coupling, self.groups.index(group))
+        added = self.block(self.coupling, g)
         for k, body in enumerate(members):
             added[6 * k : 6 * k + 6, 6 * k : 6 * k + 6] = body.added_mass
         error = ffi.new("char[]", 256)

@@ -131,8 +131,10 @@ class Cummins:
         hydrostatics = read_hydrostatics(root.with_suffix(".hst"), rho, g, ulen, dofs)
         mine = slice(6 * opts["wamit_body"] - 6, 6 * opts["wamit_body"])
         self.members = self._members(ctx, root, dofs, radiation, hydrostatics, mine)
+        self.origins = {name: case.body(name).position for name in self.members}
         self.columns = np.concatenate([np.arange(6 * k, 6 * k + 6) for k in self.members.values()])
-        self.own = slice(6 * list(self.members).index(self.body), 6 * list(self.members).index(self.body) + 6)
+        at = 6 * list(self.members).index(self.body)
+        self.own = slice(at, at + 6)  # its own columns among them
         self.added_mass_infinite = radiation.added_mass_infinite[mine][:, self.columns]
         self.hydrostatics = hydrostatics[mine][:, self.columns]  # on the motion of every body it couples
         self.hydrostatics[:, self.own] += np.diag(opts["extra_stiffness"])
@@ -301,7 +303,6 @@ class Cummins:
             if sharing[k] != self.body and ctx.case.body(sharing[k]).motion is not None:
                 raise ctx.error("wamit", f"{sharing[k]!r}, coupled to this one by {root}.1, must be free")
             members[sharing[k]] = k
-        self.origins = {name: ctx.case.body(name).position for name in members}
         return members
 
     @staticmethod
