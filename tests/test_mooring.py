@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from casebuild import cli, run_case, write_case
 from conftest import reference_series
-from orcawind_mooring_lumped.native import COUPLED, FIXED, Environment, LineSpec, LumpedSystem, PointSpec
+from orcawind_mooring_lumped.groups import LineGroups
+from orcawind_mooring_lumped.native import COUPLED, FIXED, Environment, LineSpec, LumpedSystem, MooringError, PointSpec
 from scipy.optimize import fsolve
 
 import orcawind
@@ -658,3 +659,40 @@ node_channels = true
     frequencies = np.fft.rfftfreq(len(swing), 0.2)
     assert abs(frequencies[np.argmax(spectrum)] - 1 / 8.0) <= 1 / 80.0  # one bin of the 80 s record
     assert abs(waves["LINE1N50PX"][0] - (-58.0)) < 1e-9 and "LINE3N0PZ" in waves.channels
+
+
+def test_lines_are_solved_in_connected_groups():
+    """Points joined by a line, a winch path or one body share a group; each group is a system of its
+    own whose numbers are those of the same lines alone (bit for bit); liblumped's messages keep the
+    whole file's numbering."""
+    from orcawind_mooring_lumped.native import (
+        COUPLED,
+        FIXED,
+        Environment,
+        LineSpec,
+        LumpedSystem,
+        PointSpec,
+    )
+
+    env = Environment(9.81, 1025.0, 100.0)
+    chain = (20, 90.0, 0.1, 50.0, 1e8, 0.0, 1.0, 1.0, 0.0, 0.0)
+    points = [PointSpec(COUPLED, (0.0, 0.0, -10.0)), PointSpec(FIXED, (80.0, 0.0, -100.0)),
+              PointSpec(COUPLED, (500.0, 0.0, -10.0)), PointSpec(FIXED, (420.0, 0.0, -100.0)),
+              PointSpec(COUPLED, (0.0, 5.0, -10.0)), PointSpec(FIXED, (0.0, 85.0, -100.0))]  # fmt: skip
+    lines = [LineSpec(1, 0, *chain), LineSpec(3, 2, *chain), LineSpec(5, 4, *chain)]
+    rides = {0: "A", 2: "B", 4: "A"}
+    whole = LineGroups(env, points, lines, rides)
+    assert [(g.lines, g.bodies) for g in whole.groups] == [([0, 2], {"A"}), ([1], {"B"})]
+    alone = LumpedSystem(env, [points[2], points[3]], [LineSpec(1, 0, *chain)])
+    x = np.array([p.position for p in points if p.kind == COUPLED]) + [1.0, 0.0, 0.5]
+    whole.set_coupled(x, np.zeros_like(x))
+    alone.set_coupled(x[1:2], np.zeros((1, 3)))
+    for system in (whole, alone):
+        system.statics(1e-3, 500)
+        system.step(0.2, commit=True)
+    assert np.array_equal(whole.line_end_forces(1)[1], alone.line_end_forces(0)[1])
+    assert np.array_equal(whole.coupled_forces()[1], alone.coupled_forces()[0])
+    assert len(LineGroups(env, points, lines, rides, links=[[0, 2]]).groups) == 1  # a winch over both
+    bad = [*lines[:2], LineSpec(5, 4, 0, *chain[1:])]
+    with pytest.raises(MooringError, match="^line 3: segments"):
+        LineGroups(env, points, bad, rides)

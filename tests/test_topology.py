@@ -221,3 +221,13 @@ def test_unequal_thrust_yaws_the_dual_rotor_hull(tmp_path):
     yaw = run["PtfmYaw"][late].mean()
     assert aero < -2e7 and yaw < -1.0, (aero, yaw)  # N m, deg: T1's thrust on the port side turns it clockwise
     assert abs(chains + aero) < 0.1 * abs(aero), (chains, aero)
+
+
+def test_connected_groups_join_what_couples():
+    """The grouping rule on names: sets join their members, transitively; the order is the names'."""
+    from orcawind.topology import connected_groups
+
+    names = ["A", "B", "C", "D", "E"]
+    assert connected_groups(names, []) == [["A"], ["B"], ["C"], ["D"], ["E"]]
+    assert connected_groups(names, [["D", "B"], ["E"], ["B", "E", "X"]]) == [["A"], ["B", "D", "E"], ["C"]]
+    assert connected_groups(names, [names]) == [names]
