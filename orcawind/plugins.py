@@ -47,6 +47,11 @@ class Backend(Protocol):
 
     def finalize(self) -> None: ...
 
+    # Optional, for a backend acting on free bodies (docs/plugins.md, orcawind.topology):
+    #   coupled_bodies() -> list[list[str]]: the sets of bodies whose loads it computes together; the host
+    #     solves bodies that no set joins apart. Without it the backend couples every body of the case.
+    #   added_mass() and linearization() may key a block by (body, other body) as well as by body.
+
     # Optional, for checkpoints (docs/checkpoint.md): a backend without them makes Simulation.checkpoint
     # and restore fail with an error naming it.
     #   checkpoint() -> bytes: its whole evolving state between two host steps, as opaque bytes.
