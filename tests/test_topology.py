@@ -89,6 +89,17 @@ def test_two_unconnected_fowts_run_as_two_single_ones():
         assert needed <= compared and len(compared) > 70, sorted(compared)
 
 
+def test_unconnected_fowts_step_apart_with_rk4_too():
+    """The explicit reference scheme steps each group by itself as well: B2's motion in the pair is its
+    motion alone, bit for bit (RK4 at 0.02 s, the explicit mooring)."""
+    common = ["simulation.tmax=2", "simulation.integrator=rk4", "simulation.dt_global=0.02", "mooring.scheme=explicit"]
+    pair = orcawind.simulate(orcawind.load_case(SHARED, [*common, "mooring.file=independent.dat"]))
+    single = orcawind.simulate(orcawind.load_case(SHARED.parent / "alone_B2.toml", common))
+    for dof in DOFS:
+        assert np.array_equal(pair[f"B2.{dof}"], single[dof]), dof
+    assert np.abs(single["PtfmSurge"]).max() > 0.01  # it moves
+
+
 def fairlead(run, body: str, local: np.ndarray, origin: np.ndarray, late: np.ndarray) -> np.ndarray:
     """A fairlead's mean global position from the body's mean pose."""
     q = [run[f"{body}.{c}" if f"{body}.{c}" in run.channels else c][late].mean() for c in DOFS]
