@@ -158,5 +158,5 @@ def test_a_set_body_the_case_lacks_is_named(tmp_path):
     """Cross terms to a body of the set that no body of the case takes: an error naming the key."""
     write_pair(tmp_path, COUPLING)
     text = two_hulls('kind = "still"', SET).split("[[bodies]]")
-    with pytest.raises(CaseError, match=r"bodies\[0\]\.hydro\.wamit: .*couples body 2 to this one"):
+    with pytest.raises(CaseError, match=r"bodies\[0\]\.hydro\.wamit: .*couples its body 2 to this one"):
         Simulation(orcawind.load_case(write_case(tmp_path, "[[bodies]]".join(text[:2]))))

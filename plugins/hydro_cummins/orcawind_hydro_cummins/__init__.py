@@ -299,7 +299,8 @@ class Cummins:
         members = {}
         for k in coupled:
             if k not in sharing:
-                raise ctx.error("wamit", f"{root}.1 couples body {k + 1} to this one, but no body of the case is it")
+                message = f"{root}.1 couples its body {k + 1} to this one, but no body names it (wamit_body = {k + 1})"
+                raise ctx.error("wamit", message)
             if sharing[k] != self.body and ctx.case.body(sharing[k]).motion is not None:
                 raise ctx.error("wamit", f"{sharing[k]!r}, coupled to this one by {root}.1, must be free")
             members[sharing[k]] = k
