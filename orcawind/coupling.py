@@ -11,11 +11,12 @@ import numpy as np
 
 from . import checkpoint as ckpt
 from .bodies import DOF_NAMES, DOF_UNITS, MOTION_NAMES, MOTION_UNITS, BodyState
-from .case import Case
+from .case import Body, Case
 from .errors import CaseError, DivergenceError, OrcawindError
 from .integrate import BodySystem, FreeBody, GeneralizedAlpha, RungeKutta4
 from .io.recording import Recorder, Recording
 from .plugins import Backend, BackendContext
+from .topology import connected_groups
 
 
 @dataclass
@@ -42,6 +43,16 @@ RUNAWAY_DISTANCE = 2000.0  # m: a free body this far from where it started has r
 ITERATION_MATRIX_AGE = 1.0  # s of simulated time between updates of the backends' stiffness estimates
 
 
+@dataclass
+class BodyGroup:
+    """Free bodies the host solves together (orcawind.topology), the prescribed bodies coupled to them,
+    and the body backends acting on any of them."""
+
+    free: range  # indices into Simulation._free
+    prescribed: list[Body]
+    backends: list[Backend]
+
+
 class Observer(Protocol):
     """Something that watches a run as it goes (a live view): called at every output time."""
 
@@ -58,7 +69,8 @@ class Simulation:
        (simulation.kinematics; "held": the state at t_n, the paper's one-step lag; prescribed bodies:
        their state at t_{n+1}); its loads (sub-step mean or terminal) are then held over the step;
     2. the free bodies advance to t_{n+1} (generalized-alpha or RK4), hydrodynamics evaluated at
-       the trial states inside the step;
+       the trial states inside the step, each group that nothing couples to another by itself
+       (orcawind.topology);
     3. the body backends (hydro, ...) commit t_{n+1}."""
 
     def __init__(self, case: Case):
@@ -124,21 +136,44 @@ class Simulation:
                     "bodies",
                     f"the backend {type(backend).__name__} cannot act on a free body (it has no trial_loads)",
                 )
-        free = []
-        for b in self._free:
-            added = np.zeros((6, 6))
-            for _, backend in self.body_backends + self.turbines:
-                if hasattr(backend, "added_mass"):
-                    added = added + backend.added_mass().get(b.name, 0.0)
-            free.append(FreeBody(b.name, b.position, b.mass, added))
+        self._groups = self._body_groups()
+        index = {b.name: i for i, b in enumerate(self._free)}
+        coupling = np.zeros((6 * len(self._free), 6 * len(self._free)))  # added mass between bodies
+        own = [np.zeros((6, 6)) for _ in self._free]
+        for _, backend in self.body_backends + self.turbines:
+            for key, block in backend.added_mass().items() if hasattr(backend, "added_mass") else ():
+                if isinstance(key, tuple):  # (body a load acts on, body whose acceleration causes it)
+                    if key[0] in index and key[1] in index:
+                        i, j = index[key[0]], index[key[1]]
+                        coupling[6 * i : 6 * i + 6, 6 * j : 6 * j + 6] += block
+                elif key in index:
+                    own[index[key]] = own[index[key]] + block
+        free = [FreeBody(b.name, b.position, b.mass, added) for b, added in zip(self._free, own)]
         q0 = np.concatenate([b.initial[:6] for b in self._free])
         qd0 = np.concatenate([b.initial[6:] for b in self._free])
-        self.system = BodySystem(free, q0, qd0)
+        self.system = BodySystem(free, q0, qd0, [len(group.free) for group in self._groups], coupling)
         if case.integrator == "rk4":
             self.integrator = RungeKutta4()
         else:
             self.integrator = GeneralizedAlpha(case.spectral_radius, case.newton_tolerance)
         self._held = [np.zeros(6) for _ in free]
+
+    def _body_groups(self) -> list[BodyGroup]:
+        """The free bodies in groups nothing couples (orcawind.topology), with the prescribed bodies and
+        the backends each group's loads need; self._free reordered so that each group's are consecutive."""
+        names = [b.name for b in self.case.bodies]
+        coupled = {id(b): getattr(b, "coupled_bodies", lambda: [names])() for _, b in self.body_backends}
+        groups, free = [], []
+        for component in connected_groups(names, [c for sets in coupled.values() for c in sets]):
+            members = [b for b in self._free if b.name in component]
+            if not members:
+                continue
+            prescribed = [b for b in self._prescribed if b.name in component]
+            backends = [b for _, b in self.body_backends if any(set(c) & set(component) for c in coupled[id(b)])]
+            groups.append(BodyGroup(range(len(free), len(free) + len(members)), prescribed, backends))
+            free += members
+        self._free = free
+        return groups
 
     def states(self, t: float) -> dict[str, BodyState]:
         out = {b.name: b.motion.state(t) for b in self.case.bodies if b.motion is not None}
@@ -147,33 +182,38 @@ class Simulation:
             out.update({b.name: st for b, st in zip(self._free, s.states(accelerations=True))})
         return out
 
-    def _forces(self, t: float, free_states: list[BodyState]) -> list[np.ndarray]:
-        """Gravity, the body backends at the trial states, and the held turbine loads."""
-        states = {b.name: b.motion.state(t) for b in self._prescribed}
-        states.update({b.name: st for b, st in zip(self._free, free_states)})
+    def _forces(self, t: float, group: int, free_states: list[BodyState]) -> list[np.ndarray]:
+        """Gravity, the body backends at the trial states, and the held turbine loads, on a group's bodies."""
+        members = self._groups[group]
+        bodies = [self._free[i] for i in members.free]
+        states = {b.name: b.motion.state(t) for b in members.prescribed}
+        states.update({b.name: st for b, st in zip(bodies, free_states)})
         out = []
-        for body, state, held in zip(self._free, free_states, self._held):
+        for body, state, i in zip(bodies, free_states, members.free):
             weight = body.mass.mass * self.case.gravity
             ax, ay, _ = (state.orientation @ body.mass.cm).tolist()  # the weight acts at the centre of mass
-            out.append(held + np.array([0.0, 0.0, -weight, -weight * ay, weight * ax, 0.0]))
-        for _, backend in self.body_backends:
+            out.append(self._held[i] + np.array([0.0, 0.0, -weight, -weight * ay, weight * ax, 0.0]))
+        for backend in members.backends:
             loads = backend.trial_loads(t, states)
-            for i, body in enumerate(self._free):
+            for k, body in enumerate(bodies):
                 load = loads.get(body.name)
                 if load is not None:
-                    out[i] += load
+                    out[k] += load
         return out
 
     def _linearization(self) -> tuple[np.ndarray, np.ndarray]:
+        """The backends' stiffness and damping estimates: {body: (k, c)} blocks, and {(body, other): (k, c)}
+        for the load on a body per motion of another."""
         n = 6 * len(self._free)
+        index = {b.name: i for i, b in enumerate(self._free)}
         k, c = np.zeros((n, n)), np.zeros((n, n))
         for _, backend in self.body_backends:
             if hasattr(backend, "linearization"):
-                for name, (kb, cb) in backend.linearization().items():
-                    i = next((j for j, b in enumerate(self._free) if b.name == name), None)
-                    if i is not None:
-                        k[6 * i : 6 * i + 6, 6 * i : 6 * i + 6] += kb
-                        c[6 * i : 6 * i + 6, 6 * i : 6 * i + 6] += cb
+                for key, (kb, cb) in backend.linearization().items():
+                    i, j = (index.get(key[0]), index.get(key[1])) if isinstance(key, tuple) else (index.get(key),) * 2
+                    if i is not None and j is not None:
+                        k[6 * i : 6 * i + 6, 6 * j : 6 * j + 6] += kb
+                        c[6 * i : 6 * i + 6, 6 * j : 6 * j + 6] += cb
         return k, c
 
     def _hold_turbine_loads(self) -> None:

@@ -65,27 +65,39 @@ def test_a_hull_half_a_wavelength_downstream_moves_in_antiphase(tmp_path):
 # --- two FOWTs, each on its own moorings or sharing a line (examples/shared_mooring) ------------------
 
 SHARED = ROOT / "examples" / "shared_mooring" / "case.toml"
-TIGHT = ["simulation.newton_tolerance=1e-9", "mooring.tolerance=1e-10"]  # both solves to near round-off
 LINES = {"B1": (1, 2, 5), "B2": (3, 4, 6)}  # independent.dat's chains of each hull; alone_*.dat's are 1, 2, 3
 
 
 def test_two_unconnected_fowts_run_as_two_single_ones():
     """The shared line replaced by a third anchored chain on each hull: one case with both hulls and
-    both turbines (ROSCO twice) gives what each hull and turbine gives alone, to round-off."""
-    common = ["simulation.tmax=40", *TIGHT]
+    both turbines (ROSCO twice) gives what each hull and turbine gives alone, bit for bit, in every
+    channel: nothing couples the hulls, so the host solves each by itself (orcawind.topology), and the
+    mooring each hull's chains by themselves, at the case's own Newton tolerances."""
+    common = ["simulation.tmax=40"]
     pair = orcawind.simulate(orcawind.load_case(SHARED, [*common, "mooring.file=independent.dat"]))
     for body, turbine in (("B1", "T1"), ("B2", "T2")):
         single = orcawind.simulate(orcawind.load_case(SHARED.parent / f"alone_{body}.toml", common))
-        # to 1e-8 of each channel's largest value: the host's Newton converges on both hulls at once, so the
-        # pair is not bit-for-bit the single runs (1e-9 with rigid turbines; their flexible towers' reactions
-        # in the joint solve give 1.8e-9); the turbine's channels to 1e-6, as ROSCO's demands cross the
-        # DISCON interface as float32 and a tiny difference can flip one rounding (1.2e-7)
-        pairs = [(f"{body}.{c}", c, 1e-8) for c in ("PtfmSurge", "PtfmPitch", "PtfmHeave", "PtfmYaw", "Wave1Elev")]
-        pairs += [(f"FAIRTEN{mine}", f"FAIRTEN{its}", 1e-8) for mine, its in zip(LINES[body], (1, 2, 3))]
-        pairs += [(f"{turbine}.{c}", c, 1e-6) for c in ("GenPwr", "RotSpeed", "BldPitch1", "RtAeroFxh")]
-        for ours, theirs, tolerance in pairs:
-            scale = np.abs(single[theirs]).max()
-            np.testing.assert_allclose(pair[ours], single[theirs], rtol=0, atol=tolerance * scale, err_msg=ours)
+        compared = set()
+        for theirs in single.channels:
+            if theirs[:7] in ("FAIRTEN", "ANCHTEN"):
+                ours = theirs[:7] + str(LINES[body][int(theirs[7:]) - 1])
+            else:
+                ours = next(c for c in (theirs, f"{body}.{theirs}", f"{turbine}.{theirs}") if c in pair.channels)
+            assert np.array_equal(pair[ours], single[theirs]), (ours, np.abs(pair[ours] - single[theirs]).max())
+            compared.add(theirs)
+        needed = {"PtfmSurge", "PtfmPitch", "PtfmYaw", "Wave1Elev", "FAIRTEN1", "GenPwr", "RotSpeed", "BldPitch1"}
+        assert needed <= compared and len(compared) > 70, sorted(compared)
+
+
+def test_unconnected_fowts_step_apart_with_rk4_too():
+    """The explicit reference scheme steps each group by itself as well: B2's motion in the pair is its
+    motion alone, bit for bit (RK4 at 0.02 s, the explicit mooring)."""
+    common = ["simulation.tmax=2", "simulation.integrator=rk4", "simulation.dt_global=0.02", "mooring.scheme=explicit"]
+    pair = orcawind.simulate(orcawind.load_case(SHARED, [*common, "mooring.file=independent.dat"]))
+    single = orcawind.simulate(orcawind.load_case(SHARED.parent / "alone_B2.toml", common))
+    for dof in DOFS:
+        assert np.array_equal(pair[f"B2.{dof}"], single[dof]), dof
+    assert np.abs(single["PtfmSurge"]).max() > 0.01  # it moves
 
 
 def fairlead(run, body: str, local: np.ndarray, origin: np.ndarray, late: np.ndarray) -> np.ndarray:
@@ -220,3 +232,13 @@ def test_unequal_thrust_yaws_the_dual_rotor_hull(tmp_path):
     yaw = run["PtfmYaw"][late].mean()
     assert aero < -2e7 and yaw < -1.0, (aero, yaw)  # N m, deg: T1's thrust on the port side turns it clockwise
     assert abs(chains + aero) < 0.1 * abs(aero), (chains, aero)
+
+
+def test_connected_groups_join_what_couples():
+    """The grouping rule on names: sets join their members, transitively; the order is the names'."""
+    from orcawind.topology import connected_groups
+
+    names = ["A", "B", "C", "D", "E"]
+    assert connected_groups(names, []) == [["A"], ["B"], ["C"], ["D"], ["E"]]
+    assert connected_groups(names, [["D", "B"], ["E"], ["B", "E", "X"]]) == [["A"], ["B", "D", "E"], ["C"]]
+    assert connected_groups(names, [names]) == [names]
