@@ -271,9 +271,9 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
                 if (flow) a = -el.w[0] / vx, ap = el.w[1] / vy;
                 a = std::clamp(a, -1.0, 1.5), ap = std::clamp(ap, -1.0, 1.0);  // AeroDyn's induction limits
             }
-            // Pitt/Peters: more induction on the downwind side of the disc. As AeroDyn, on the induction
-            // the dynamic wake filtered: the skewed wake's pattern is fixed in the disc, and a filter on
-            // the elements, which turn through it, would wash it out.
+            // Pitt/Peters: more induction on the downwind side of the disc, applied (as AeroDyn does) after
+            // the dynamic-wake filter: the skewed wake's pattern is fixed in the disc, and the elements'
+            // filters, turning through it, would wash it out.
             if (skewed) {
                 const double chi = (0.6 * a + 1.0) * skew;  // beyond 90 deg its tan(chi / 2) stays at 1, as AeroDyn's
                 const double tan_half = std::fabs(chi) > 0.5 * kPi ? std::copysign(1.0, chi) : std::tan(0.5 * chi);
