@@ -57,6 +57,22 @@ def spectral_peak(signal, dt: float, lo: float, hi: float) -> float:
     return f[band][np.argmax(amp[band])]
 
 
+def welch_peak(time, signal, lo: float, hi: float, after: float = 0.0, harmonics_of: float = 0.0) -> float:
+    """The frequency of a signal's largest Welch peak (102.4 s windows, 8x padded) between lo and hi (Hz),
+    from `after` s on; with harmonics_of, at least 0.012 Hz from every harmonic of that frequency (a
+    rotor's: forced, not resonant)."""
+    from scipy.signal import welch
+
+    late = time >= after
+    dt = time[1] - time[0]
+    x = signal[late] - signal[late].mean()
+    f, power = welch(x, fs=1.0 / dt, nperseg=round(102.4 / dt), nfft=round(819.2 / dt))
+    keep = (f > lo) & (f < hi)
+    for k in range(1, 20 if harmonics_of > 0.0 else 1):
+        keep &= np.abs(f - k * harmonics_of) > 0.012
+    return float(f[keep][np.argmax(power[keep])])
+
+
 def moving_base_run(model) -> tuple[np.ndarray, np.ndarray, list[str]]:
     """10 s of the turbine at 7 rpm in 11 m/s sheared wind on a base surging (0.3 m/s) and pitching
     (0.05 rad) sinusoidally: its loads and output channels every 0.1 s, and the channels' names."""

@@ -14,7 +14,7 @@ import re
 import numpy as np
 import pytest
 import scipy.linalg
-from conftest import REFERENCE, ROOT, moving_base_run, spectral_peak
+from conftest import REFERENCE, ROOT, moving_base_run, spectral_peak, welch_peak
 
 from orcawind.errors import LibfastError
 from orcawind.libfast import Turbine
@@ -250,16 +250,7 @@ pitch = 90.0
     ours = orcawind.simulate(orcawind.load_case(path))
     theirs = reference_series("decay_pitch")
 
-    def peak(r, channel: str, lo: float, hi: float) -> float:
-        from scipy.signal import welch
-
-        dt = r["Time"][1] - r["Time"][0]
-        x = r[channel] - r[channel].mean()
-        f, power = welch(x, fs=1.0 / dt, nperseg=round(102.4 / dt), nfft=round(819.2 / dt))
-        band = (f > lo) & (f < hi)
-        return float(f[band][np.argmax(power[band])])
-
     for channel, mode, lo, hi in (("IPDefl1", "flap 1", 0.45, 0.65), ("OoPDefl1", "edge 1", 0.6, 0.95)):
-        mine, openfast = peak(ours, channel, lo, hi), peak(theirs, channel, lo, hi)
+        mine, openfast = (welch_peak(r["Time"], r[channel], lo, hi) for r in (ours, theirs))
         print(f"{mode} parked: {mine:.4f} Hz, OpenFAST {openfast:.4f} Hz ({100 * (mine / openfast - 1):+.1f} %)")
         assert mine == pytest.approx(openfast, rel=0.03), mode

@@ -45,6 +45,10 @@ extra_stiffness = {STIFFNESS}
 
 @pytest.fixture(scope="module")
 def frequency_domain():
+    return linear_model()
+
+
+def linear_model():
     """M, C, A(w), B(w), X(w) of the platform with the turbine, at rest: the linear model in the
     frequency domain, built here from the WAMIT files and the structure's mass independently of the
     time-domain code."""

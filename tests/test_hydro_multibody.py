@@ -8,14 +8,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 from casebuild import run_case, write_case
-from test_hydro import DAMPING, DECK, HYDRO, RHO, STIFFNESS, G, interp_matrix, static_equilibrium
+from test_hydro import DAMPING, DECK, HYDRO, RHO, STIFFNESS, G, interp_matrix, linear_model, static_equilibrium
 
 import orcawind
 from orcawind.coupling import Simulation
 from orcawind.errors import CaseError
-from orcawind.io.data import rosco_deck
-from orcawind.io.openfast import structure_mass
-from orcawind.io.wamit import read_excitation, read_hydrostatics, read_radiation
 
 GAP = 500.0  # m between the hulls, across the waves (both see the same phase)
 
@@ -96,21 +93,9 @@ COUPLING, SECOND = 0.3, 0.5
 
 @pytest.fixture(scope="module")
 def coupled_model():
-    """M, C, A(w), B(w), X(w) of the two hulls with the turbine, 12 x 12, built from the deck's WAMIT
-    files and the structure's mass independently of the multi-body code path."""
-    mass = structure_mass(rosco_deck(DECK))
-    m, c = mass.mass, mass.cm
-    rigid = np.zeros((6, 6))
-    rigid[:3, :3] = m * np.eye(3)
-    cx = np.array([[0, -c[2], c[1]], [c[2], 0, -c[0]], [-c[1], c[0], 0]])
-    rigid[:3, 3:], rigid[3:, :3] = -m * cx, m * cx
-    rigid[3:, 3:] = mass.about(np.zeros(3))
-    stiffness = read_hydrostatics(HYDRO.with_suffix(".hst"), RHO, G) + np.diag(STIFFNESS)
-    stiffness[3, 3] += -m * G * c[2]
-    stiffness[4, 4] += -m * G * c[2]
-    radiation = read_radiation(HYDRO.with_suffix(".1"), RHO)
-    excitation = read_excitation(HYDRO.with_suffix(".3"), RHO, G)
-    return mass, rigid, stiffness, radiation, excitation
+    """One hull's M, C, A(w), B(w), X(w) with its turbine (test_hydro's linear model, built independently
+    of the multi-body code path); frequency_response assembles the two hulls' 12 DOFs from it."""
+    return linear_model()
 
 
 def frequency_response(model, omega: float, amplitude: float, coupling: float) -> np.ndarray:

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scipy.linalg
-from conftest import moving_base_run, spectral_peak
+from conftest import moving_base_run, spectral_peak, welch_peak
 
 from orcawind.bodies import skew
 from orcawind.io.data import rosco_deck
@@ -358,20 +358,6 @@ def test_the_floating_tower_mode_takes_the_platform_along(model, tmp_path):
     assert peaks[False, 0.2] < 0.8 * expected
 
 
-def resonance(time: np.ndarray, signal: np.ndarray, rotor_hz: float, lo: float = 0.25, hi: float = 0.6) -> float:
-    """The largest spectral peak of a signal (t >= 50 s) between lo and hi Hz, at least 0.012 Hz from every
-    harmonic of the rotor speed (those are forced, not resonant): Welch over 102.4 s windows, 8x padded."""
-    from scipy.signal import welch
-
-    late = time >= 50.0
-    dt = time[1] - time[0]
-    f, power = welch(signal[late] - signal[late].mean(), fs=1.0 / dt, nperseg=round(102.4 / dt), nfft=round(819.2 / dt))
-    keep = (f > lo) & (f < hi)
-    for k in range(1, 20):
-        keep &= np.abs(f - k * rotor_hz) > 0.012
-    return float(f[keep][np.argmax(power[keep])])
-
-
 @pytest.mark.parametrize("speed,rpm,pitch", [(8.0, 5.75, 0.0), (12.0, 7.56, 6.0), (18.0, 7.56, 14.5)])
 def test_tower_first_modes_in_operation_against_openfast(speed, rpm, pitch):
     """The fixed-platform turbine under ROSCO in steady sheared wind for 300 s, from about the state
@@ -390,8 +376,8 @@ def test_tower_first_modes_in_operation_against_openfast(speed, rpm, pitch):
     theirs = reference_series(f"fixed_steady_{speed:.0f}")
     rotor_hz = theirs["RotSpeed"][theirs["Time"] >= 50.0].mean() / 60.0
     for channel in ("TTDspFA", "TTDspSS"):
-        mine = resonance(ours["Time"], ours[channel], rotor_hz)
-        openfast = resonance(theirs["Time"], theirs[channel], rotor_hz)
+        mine = welch_peak(ours["Time"], ours[channel], 0.25, 0.6, 50.0, rotor_hz)
+        openfast = welch_peak(theirs["Time"], theirs[channel], 0.25, 0.6, 50.0, rotor_hz)
         change = 100 * (mine / openfast - 1)
         print(f"{speed:.0f} m/s {channel}: {mine:.4f} Hz, OpenFAST {openfast:.4f} Hz ({change:+.1f} %)")
         assert mine == pytest.approx(openfast, rel=0.03), channel
