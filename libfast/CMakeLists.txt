@@ -19,6 +19,7 @@ add_library(fast SHARED
   src/rotor.cpp
   src/rotor_state.cpp
   src/stall.cpp
+  src/structure.cpp
   src/tower.cpp
   src/turbine.cpp)
 target_include_directories(fast PUBLIC include PRIVATE src)

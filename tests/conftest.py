@@ -59,8 +59,8 @@ def spectral_peak(signal, dt: float, lo: float, hi: float) -> float:
 
 def welch_peak(time, signal, lo: float, hi: float, after: float = 0.0, harmonics_of: float = 0.0) -> float:
     """The frequency of a signal's largest Welch peak (102.4 s windows, 8x padded) between lo and hi (Hz),
-    from `after` s on; with harmonics_of, at least 0.012 Hz from every harmonic of that frequency (a
-    rotor's: forced, not resonant)."""
+    from `after` s on; with harmonics_of, at least 0.02 Hz from every harmonic of that frequency (a
+    rotor's: forced, not resonant), which is beyond the main lobe (2 / 102.4 s) of its Hann window."""
     from scipy.signal import welch
 
     late = time >= after
@@ -69,7 +69,7 @@ def welch_peak(time, signal, lo: float, hi: float, after: float = 0.0, harmonics
     f, power = welch(x, fs=1.0 / dt, nperseg=round(102.4 / dt), nfft=round(819.2 / dt))
     keep = (f > lo) & (f < hi)
     for k in range(1, 20 if harmonics_of > 0.0 else 1):
-        keep &= np.abs(f - k * harmonics_of) > 0.012
+        keep &= np.abs(f - k * harmonics_of) > 0.02
     return float(f[keep][np.argmax(power[keep])])
 
 

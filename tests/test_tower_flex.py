@@ -305,6 +305,7 @@ model = "rosco:IEA-15-240-RWT-UMaineSemi"
 rotor_speed = 0.0
 pitch = 90.0
 tower_flexible = true
+blade_flexible = false  # the eigen-analysis carries the blades as rigid mass on the RNA
 [output]
 channels = ["YawBrTDxp"]
 """

@@ -57,9 +57,12 @@
  * With flexible blades (model keys blade_flap_dof1/2, blade_edge_dof: ElastoDyn's
  * flap 1/2 and edge 1 modes of every blade, the blade elements on the
  * deflected blades) the loads hold the aerodynamic forces at the deflected
- * nodes and the moment of the deflected blades' apparent weight; not the
- * inertial reaction of their elastic motion. Blade 1's tip deflection and
- * root moments (OoPDefl1, IPDefl1, RootMxc1, RootMyc1) are output channels.
+ * nodes, the moment of the deflected blades' apparent weight and the
+ * inertial reaction of their elastic motion; tower, blades and (under a
+ * controller) the rotor's spin are solved as one structure. Blade 1's tip
+ * deflection and root moments (OoPDefl1, IPDefl1, RootMxc1, RootMyc1) are
+ * output channels. RotSpeed, GenSpeed and the controller's speeds are
+ * relative to the nacelle (which turns with the platform and the tower top).
  *
  * Every function returns an lf_status; on error the message is kept in the
  * instance (lf_last_error). Nothing here calls exit() or abort(), and no
@@ -82,7 +85,7 @@ extern "C" {
 /* cffi-begin */
 #define LF_VERSION_MAJOR 0
 #define LF_VERSION_MINOR 9
-#define LF_VERSION_PATCH 0
+#define LF_VERSION_PATCH 1
 
 #define LF_KIN_SIZE 24
 #define LF_LOADS_SIZE 6

@@ -196,30 +196,66 @@ void Blades::start() {
     }
 }
 
+void Blades::newmark_system(int blade, double h, Mat3 &a, Vec3 &b) const {
+    Mat3 stiffness, damping;
+    operators_(blade, stiffness, damping, b);
+    if (!(h > 0.0)) {
+        a = mass_;
+        return;
+    }
+    // Newmark, beta = 1/4, gamma = 1/2 (trapezoidal in the accelerations).
+    const double c2 = 2.0 / h;
+    a = stiffness + c2 * damping + (4.0 / (h * h)) * mass_;
+    b += mass_ * history(blade, h) + damping * (c2 * q_[blade] + qd_[blade]);
+}
+
+void Blades::accept(int blade, double h, const Vec3 &q) {
+    const Vec3 qdd = (4.0 / (h * h)) * (q - q_[blade]) - (4.0 / h) * qd_[blade] - qdd_[blade];
+    qd_[blade] += 0.5 * h * (qdd_[blade] + qdd);
+    qdd_[blade] = qdd;
+    q_[blade] = q;
+}
+
 void Blades::step(double h) {
     if (!active_ || !(h > 0.0)) return;
-    // Newmark, beta = 1/4, gamma = 1/2 (trapezoidal in the accelerations).
-    const double c0 = 4.0 / (h * h), c1 = 4.0 / h, c2 = 2.0 / h;
     for (int k = 0; k < blades_; ++k) {
-        Mat3 stiffness, damping;
-        Vec3 forcing;
-        operators_(k, stiffness, damping, forcing);
-        Mat3 a = stiffness + c2 * damping + c0 * mass_;
-        Vec3 b = forcing + mass_ * (c0 * q_[k] + c1 * qd_[k] + qdd_[k]) + damping * (c2 * q_[k] + qd_[k]);
+        Mat3 a;
+        Vec3 b;
+        newmark_system(k, h, a, b);
         mask_(a, b);
-        const Vec3 q = a.partialPivLu().solve(b);
-        const Vec3 qdd = c0 * (q - q_[k]) - c1 * qd_[k] - qdd_[k];
-        qd_[k] += 0.5 * h * (qdd_[k] + qdd);
-        qdd_[k] = qdd;
-        q_[k] = q;
+        accept(k, h, a.partialPivLu().solve(b));
+    }
+}
+
+Eigen::Matrix<double, 3, 4> Blades::coupling(int blade, const std::array<Vec3, 4> &translation,
+                                             const std::array<Vec3, 4> &rotation, const Vec3 &pivot) const {
+    const Frame &f = frames_[blade];
+    const Vec3 arm = f.apex - pivot, axis = f.axes.col(2);
+    Eigen::Matrix<double, 3, 4> out;
+    for (int i = 0; i < kModes; ++i) {
+        const Vec3 p = global_(blade, first_[i]), d = global_(blade, second_[i]);  // sum m phi, sum m r phi
+        const Vec3 turn = arm.cross(p) + axis.cross(d);
+        for (int m = 0; m < 4; ++m) out(i, m) = dof_[i] ? translation[m].dot(p) + rotation[m].dot(turn) : 0.0;
+    }
+    return out;
+}
+
+void Blades::inertial_reaction(const Vec3 &about, Vec3 &force, Vec3 &moment) const {
+    force.setZero(), moment.setZero();
+    if (!active_) return;
+    for (int k = 0; k < blades_; ++k) {
+        const Frame &f = frames_[k];
+        const Vec3 p = global_(k, combine_(qdd_[k], first_)), d = global_(k, combine_(qdd_[k], second_));
+        force -= p;
+        moment -= (f.apex - about).cross(p) + f.axes.col(2).cross(d);
     }
 }
 
 Vec3 Blades::root_moment(int blade) const {
     const Frame &f = frames_[blade];
     const Mat3 rt = f.axes.transpose();
-    const Vec3 w = rt * f.angular_velocity, alpha = rt * f.angular_acceleration;
-    const Vec3 g = rt * (gravity_ - f.acceleration);
+    const Vec3 w = rt * f.angular_velocity, alpha = rt * (f.angular_acceleration + base_angular_acceleration_);
+    const Vec3 g = rt * (gravity_ - f.acceleration - base_acceleration_);
     Vec3 moment = Vec3::Zero();  // blade frame
     for (size_t e = 0; e < element_mass_.size(); ++e) {
         const Shapes &s = element_shape_[e];
@@ -237,7 +273,7 @@ Vec3 Blades::weight_moment() const {
     if (!active_) return out;
     for (int k = 0; k < blades_; ++k) {
         const Vec3 shift = global_(k, combine_(q_[k], first_));
-        out += shift.cross(gravity_ - frames_[k].acceleration);
+        out += shift.cross(gravity_ - frames_[k].acceleration - base_acceleration_);
     }
     return out;
 }

@@ -62,6 +62,30 @@ class Blades {
     // Advance by h with the frames and forces of the last evaluation.
     void step(double h);
 
+    // The same step in parts, for a solve coupled with the tower (structure.hpp). The frames then hold
+    // the rigid motion of the hub only, and the tower top's elastic acceleration enters through
+    // coupling(). Newmark's system a q = b of one blade (unmasked; h = 0: the start, a = M, b the
+    // forcing), its history c0 q + c1 q' + q'', and the solved coordinates accepted.
+    void newmark_system(int blade, double h, Mat3 &a, Vec3 &b) const;
+    Vec3 history(int blade, double h) const { return (4.0 / (h * h)) * q_[blade] + (4.0 / h) * qd_[blade] + qdd_[blade]; }
+    void accept(int blade, double h, const Vec3 &q);
+    void accept_start(int blade, const Vec3 &qdd) { q_[blade].setZero(), qd_[blade].setZero(), qdd_[blade] = qdd; }
+    const std::array<bool, kModes> &dof() const { return dof_; }
+    int count() const { return blades_; }
+    // The mass coupling with a rigid motion of the blade's frame: column m is the generalized mass of
+    // the blade's modes against a translation translation[m] with a small rotation rotation[m] about
+    // `pivot` (global), that is sum over the elements of m phi_i . (t + w x (x - pivot)).
+    Eigen::Matrix<double, 3, 4> coupling(int blade, const std::array<Vec3, 4> &translation,
+                                         const std::array<Vec3, 4> &rotation, const Vec3 &pivot) const;
+    // The tower top's elastic acceleration at the apex and its angular acceleration (global), which the
+    // frames leave out in a coupled solve: for the root moments and the apparent weight.
+    void set_base_acceleration(const Vec3 &acceleration, const Vec3 &angular_acceleration) {
+        base_acceleration_ = acceleration, base_angular_acceleration_ = angular_acceleration;
+    }
+    // The inertial reaction of the blades' elastic accelerations: force and moment about `about`
+    // (global), what the hub feels beyond the rigid rotor.
+    void inertial_reaction(const Vec3 &about, Vec3 &force, Vec3 &moment) const;
+
     // Outputs of one blade: tip deflection (global), and the moment about the blade root of the
     // aerodynamic forces, gravity and inertia (rigid and elastic motion) of the blade outboard of it.
     Vec3 tip_displacement(int blade) const { return global_(blade, combine_(q_[blade], tip_shape_)); }
@@ -83,6 +107,7 @@ class Blades {
                 w.put_matrix(*v);
             w.put_matrix(f.axes);
         }
+        w.put_matrix(base_acceleration_), w.put_matrix(base_angular_acceleration_);
     }
     void restore(StateReader &r) {
         for (int b = 0; b < kMaxBlades; ++b) {
@@ -94,6 +119,7 @@ class Blades {
                 r.get_matrix(*v);
             r.get_matrix(f.axes);
         }
+        r.get_matrix(base_acceleration_), r.get_matrix(base_angular_acceleration_);
     }
 
   private:
@@ -126,6 +152,7 @@ class Blades {
     std::array<Frame, kMaxBlades> frames_{};
     std::array<Vec3, kMaxBlades> aero_force_{}, aero_root_moment_{};  // generalized; about the root
     std::array<Vec3, kMaxBlades> q_{}, qd_{}, qdd_{};
+    Vec3 base_acceleration_ = Vec3::Zero(), base_angular_acceleration_ = Vec3::Zero();
 };
 
 }  // namespace lf

@@ -2,6 +2,13 @@
 // aerodynamic and the generator torque; optionally a torsionally flexible
 // shaft (ElastoDyn's DrTrDOF), integrated implicitly (trapezoidal rule) so the
 // stiff shaft mode does not limit the step.
+//
+// The spinning parts follow only the torques: their speeds are integrated
+// absolute (about the shaft, in the inertial frame). What a generator measures,
+// and where the blades are on the nacelle, is relative to the nacelle, whose
+// own turn about the shaft (the platform's roll, the tower top's side-to-side
+// slope) each step passes in: rotor_speed(), generator_speed() and azimuth()
+// are relative, spin_momentum() is absolute.
 #pragma once
 
 #include <Eigen/Dense>
@@ -23,19 +30,21 @@ class Drivetrain {
           damping_(m.drivetrain_damping),
           flexible_(m.drivetrain_dof) {}
 
+    // At the relative speed omega on a nacelle that does not turn.
     void reset(double azimuth, double omega) {
         azimuth_ = azimuth;
         rotor_speed_ = generator_speed_ = omega;
-        twist_ = 0.0;
+        twist_ = nacelle_rate_ = 0.0;
     }
 
     // Advance by h with the aerodynamic torque (low-speed shaft) and the
-    // generator torque (high-speed shaft) held over the step.
-    void step(double h, double aero_torque, double generator_torque) {
+    // generator torque (high-speed shaft) held over the step; nacelle_rate is
+    // the nacelle's angular velocity about the shaft at the step's end.
+    void step(double h, double aero_torque, double generator_torque, double nacelle_rate) {
         const double lss_generator = ratio_ * generator_torque / gearbox_eff_;
-        const double w0 = rotor_speed_;
+        const double w0 = rotor_speed();
         if (!flexible_) {
-            rotor_speed_ += h * (aero_torque - lss_generator) / (rotor_inertia_ + generator_inertia_);
+            rotor_speed_ += h * (aero_torque - lss_generator) / inertia();
             generator_speed_ = rotor_speed_;
         } else {
             // x = (rotor speed, generator speed, twist): M x' = A x + b, trapezoidal rule.
@@ -52,26 +61,49 @@ class Drivetrain {
             generator_speed_ = next[1];
             twist_ = next[2];
         }
-        azimuth_ = std::fmod(azimuth_ + 0.5 * h * (w0 + rotor_speed_), 2.0 * 3.14159265358979323846);
+        advance_azimuth_(h, w0, nacelle_rate);
+    }
+
+    // The rigid drivetrain in a solve coupled with the blades (structure.hpp): its inertia about the
+    // shaft (the blades as rigid), the net torque on it, and the step taken with the solved spin
+    // acceleration: the same explicit update as step()'s, whose acceleration is the net torque / J.
+    bool flexible() const { return flexible_; }
+    double inertia() const { return rotor_inertia_ + generator_inertia_; }
+    double net_torque(double aero_torque, double generator_torque) const {
+        return aero_torque - ratio_ * generator_torque / gearbox_eff_;
+    }
+    void accept(double h, double acceleration, double nacelle_rate) {
+        const double w0 = rotor_speed();
+        rotor_speed_ += h * acceleration;
+        generator_speed_ = rotor_speed_;
+        advance_azimuth_(h, w0, nacelle_rate);
     }
 
     double azimuth() const { return azimuth_; }
-    double rotor_speed() const { return rotor_speed_; }
-    double generator_speed() const { return ratio_ * generator_speed_; }  // high-speed shaft
+    double rotor_speed() const { return rotor_speed_ - nacelle_rate_; }
+    double generator_speed() const { return ratio_ * (generator_speed_ - nacelle_rate_); }  // high-speed shaft
     double shaft_torque() const { return stiffness_ * twist_; }
-    // Angular momentum of the spinning parts about the shaft, relative to the nacelle (the
-    // generator spins at ratio x its low-speed-equivalent speed).
-    double spin_momentum() const { return rotor_inertia_ * rotor_speed_ + generator_inertia_ / ratio_ * generator_speed_; }
+    // Angular momentum of the spinning parts about the shaft (the generator spins at ratio x its
+    // low-speed-equivalent speed).
+    double spin_momentum() const { return rotor_inertia_ * rotor_speed_ + generator_inertia_ * generator_speed_; }
 
     void save(StateWriter &w) const {
-        w.put(azimuth_), w.put(rotor_speed_), w.put(generator_speed_), w.put(twist_);
+        w.put(azimuth_), w.put(rotor_speed_), w.put(generator_speed_), w.put(twist_), w.put(nacelle_rate_);
     }
-    void restore(StateReader &r) { r.get(azimuth_), r.get(rotor_speed_), r.get(generator_speed_), r.get(twist_); }
+    void restore(StateReader &r) {
+        r.get(azimuth_), r.get(rotor_speed_), r.get(generator_speed_), r.get(twist_), r.get(nacelle_rate_);
+    }
 
   private:
+    void advance_azimuth_(double h, double relative_speed_before, double nacelle_rate) {
+        nacelle_rate_ = nacelle_rate;
+        azimuth_ = std::fmod(azimuth_ + 0.5 * h * (relative_speed_before + rotor_speed()), 2.0 * 3.14159265358979323846);
+    }
+
     double ratio_, gearbox_eff_, rotor_inertia_, generator_inertia_, stiffness_, damping_;
     bool flexible_;
-    double azimuth_ = 0.0, rotor_speed_ = 0.0, generator_speed_ = 0.0, twist_ = 0.0;
+    double azimuth_ = 0.0, rotor_speed_ = 0.0, generator_speed_ = 0.0, twist_ = 0.0;  // speeds absolute
+    double nacelle_rate_ = 0.0;  // the nacelle's angular velocity about the shaft at the last step's end
 };
 
 }  // namespace lf

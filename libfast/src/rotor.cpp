@@ -158,8 +158,9 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
         const Vec3 r = hub - base.position, w = base.angular_velocity;
         frame.angular_velocity = w + top_spin + spin;
         frame.angular_acceleration = base.angular_acceleration + (w + top_spin).cross(spin);
+        // The tower top's elastic acceleration is not in the frame: the blades and the tower are
+        // solved together with it (structure.hpp).
         frame.acceleration = base.acceleration + base.angular_acceleration.cross(r) + w.cross(w.cross(r));
-        if (flex) frame.acceleration += rot * tower->top_acceleration();
         frame.apex = hub;
     }
 

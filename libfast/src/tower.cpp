@@ -36,6 +36,7 @@ Tower::Tower(const TurbineModel &m)
     // (the blades as lines on the coned pitch axes, axisymmetric for 3 blades) is kept.
     const double ct = std::cos(m.shaft_tilt), st = std::sin(m.shaft_tilt);
     const Vec3 xs(ct, 0.0, st);
+    shaft_ = xs;
     spin_ = (m.num_blades * m.blade_inertia + m.hub_inertia + m.generator_inertia) * xs * xs.transpose();
     const Vec3 apex = Vec3(0.0, 0.0, m.twr2shft) + m.overhang * xs;
     std::vector<Body> bodies;
@@ -272,20 +273,38 @@ void Tower::start(const Kinematics &k, const Forcing &f) {
     qdd_ = a.partialPivLu().solve(b);
 }
 
+void Tower::newmark_system(double h, const Kinematics &k, const Forcing &f, Mat4 &a, Vec4 &b) const {
+    if (!(h > 0.0)) {
+        a = mass_;
+        b = forcing_(k, f);
+        return;
+    }
+    // Newmark, beta = 1/4, gamma = 1/2 (trapezoidal in the accelerations).
+    a = newmark_matrix_(k, h);
+    b = forcing_(k, f) + mass_ * history(h) + damping_ * ((2.0 / h) * q_ + qd_);
+}
+
 void Tower::step(double h, const Kinematics &k, const Forcing &f, double weight) {
     if (!active_ || !(h > 0.0)) return;
-    // Newmark, beta = 1/4, gamma = 1/2 (trapezoidal in the accelerations).
-    const double c0 = 4.0 / (h * h), c1 = 4.0 / h, c2 = 2.0 / h;
-    Mat4 a = newmark_matrix_(k, h);
-    Vec4 b = forcing_(k, f) + mass_ * (c0 * q_ + c1 * qd_ + qdd_) + damping_ * (c2 * q_ + qd_);
+    Mat4 a;
+    Vec4 b;
+    newmark_system(h, k, f, a, b);
     mask_(a, b);
-    const Eigen::PartialPivLU<Mat4> lu(a);
-    const Vec4 q = lu.solve(b);
+    accept(h, k, a.partialPivLu().solve(b), weight);
+}
+
+void Tower::accept(double h, const Kinematics &k, const Vec4 &q, double weight) {
+    const double c0 = 4.0 / (h * h), c1 = 4.0 / h;
     const Vec4 qdd = c0 * (q - q_) - c1 * qd_ - qdd_;
     qd_ += 0.5 * h * (qdd_ + qdd);
     qdd_ = qdd;
     q_ = q;
-    propagate_(lu, h, weight, sq_, sqd_, sqdd_);
+    // The sensitivities to the host's target, of the tower alone: the blades' share of the RNA's
+    // elastic response is left to the next step.
+    Mat4 a = newmark_matrix_(k, h);
+    Vec4 unused = Vec4::Zero();
+    mask_(a, unused);
+    propagate_(Eigen::PartialPivLU<Mat4>(a), h, weight, sq_, sqd_, sqdd_);
 }
 
 Mat4 Tower::newmark_matrix_(const Kinematics &k, double h) const {

@@ -48,6 +48,23 @@ class Tower {
     // target is carried along (from zero at begin_step), for correct().
     void step(double h, const Kinematics &k, const Forcing &f, double weight = 1.0);
     void begin_step() { sq_.setZero(), sqd_.setZero(), sqdd_.setZero(); }
+    // The same step in parts, for a solve coupled with the blades (structure.hpp): Newmark's system
+    // a q = b of the sub-step (unmasked; h = 0: the start, a = M, b the forcing), the history
+    // c0 q + c1 q' + q'' that the coupling terms carry, and the solved coordinates accepted.
+    void newmark_system(double h, const Kinematics &k, const Forcing &f, Mat4 &a, Vec4 &b) const;
+    Vec4 history(double h) const { return (4.0 / (h * h)) * q_ + (4.0 / h) * qd_ + qdd_; }
+    void accept(double h, const Kinematics &k, const Vec4 &q, double weight);
+    void accept_start(const Vec4 &qdd) { q_.setZero(), qd_.setZero(), qdd_ = qdd; }
+    const std::array<bool, 4> &dof() const { return dof_; }
+    // Per mode, the top's translation and the small rotation the rotor turns with, for a unit
+    // coordinate, global frame. A rotor free on its shaft does not follow the top's turn about the
+    // shaft (its spin inertia is not in the modes either, hold_rotor).
+    void rotor_modes(const Kinematics &k, std::array<Vec3, 4> &translation, std::array<Vec3, 4> &rotation) const {
+        for (int i = 0; i < 4; ++i) {
+            const Vec3 w = rotor_held_ ? w_[i] : Vec3(w_[i] - shaft_ * shaft_.dot(w_[i]));
+            translation[i] = k.orientation * t_[i], rotation[i] = k.orientation * w;
+        }
+    }
     // The host's solution differs from the step's target by `delta` in base acceleration (tower-base
     // frame): move the modes to where that target would have taken them, to first order.
     void correct(const Vec6 &delta);
@@ -83,6 +100,7 @@ class Tower {
     void base_loads(const Kinematics &k, const double *external, double *out) const;
 
     const Vec4 &q() const { return q_; }
+    const Vec4 &qdd() const { return qdd_; }
     // The modal coordinates, their rates and accelerations: all the tower carries between steps.
     void save(StateWriter &w) const { w.put_matrix(q_), w.put_matrix(qd_), w.put_matrix(qdd_); }
     void restore(StateReader &r) { r.get_matrix(q_), r.get_matrix(qd_), r.get_matrix(qdd_); }
@@ -125,6 +143,7 @@ class Tower {
     Vec3 first_moment_ = Vec3::Zero();
     Mat3 inertia_base_ = Mat3::Zero();
     Mat3 spin_ = Mat3::Zero();                       // the rotor's spin inertia J xs xs^T
+    Vec3 shaft_ = Vec3::UnitX();                     // xs, tower-base frame
     Mat46 bt_ = Mat46::Zero();                       // B^T: rows [p_i; h_i], the forcing's gain on -[a; alpha]
     Mat46 sq_ = Mat46::Zero(), sqd_ = Mat46::Zero(), sqdd_ = Mat46::Zero();  // d(q, q', q'')/d target
     std::vector<std::array<double, 4>> drag_shape_;  // mode shapes at the aerodynamic tower nodes

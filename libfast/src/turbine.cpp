@@ -31,7 +31,9 @@ void Turbine::evaluate(const Kinematics &k, double h) {
     aero_torque_ = channels_[kRtAeroMxh];
     Vec3 spin_moment = Vec3::Zero();
     const Vec3 blade_weight = blades_.weight_moment();  // of the deflected blades, zero when rigid
-    for (int i = 0; i < 3; ++i) loads_[3 + i] += blade_weight[i];
+    Vec3 blade_force, blade_moment;  // the inertial reaction of their elastic motion
+    blades_.inertial_reaction(k.position, blade_force, blade_moment);
+    for (int i = 0; i < 3; ++i) loads_[i] += blade_force[i], loads_[3 + i] += blade_weight[i] + blade_moment[i];
     if (model_.spin_reaction) {
         // The nacelle feels -dH/dt of the spin H = spin_momentum * xs: H's rate along the shaft and
         // its turning with the body (gyroscopic); the host's rigid body holds the rest of the rotor.
@@ -54,6 +56,15 @@ void Turbine::evaluate(const Kinematics &k, double h) {
         const Vec3 top = k.orientation * (Vec3(0.0, 0.0, tower_.length()) + tower_.top_displacement());
         tower_forcing_.top_force = rotor_.rotor_force();
         tower_forcing_.top_moment = rotor_.rotor_moment() + spin_moment + blade_weight - top.cross(rotor_.rotor_force());
+        if (controller_) {
+            // The blades' elastic reaction reaches the tower top through the structure's solve, but
+            // not about the shaft of a free rotor: there the nacelle feels only the generator, so the
+            // torque the blades' edgewise motion takes from the rotor's spin is the rotor's, not the
+            // nacelle's. (spin_moment took it from the rotor's rigid spin.)
+            const Vec3 xs = k.orientation * rotor_.shaft_axis();
+            const Vec3 apex = blades_.frame(0).apex - k.position;
+            tower_forcing_.top_moment += xs * xs.dot(blade_moment - apex.cross(blade_force));
+        }
     }
     std::memcpy(aero_loads_, loads_, sizeof loads_);
     finish_loads(k);
@@ -142,21 +153,43 @@ int Turbine::call_controller(int status, const Kinematics &k, std::string &error
     return LF_OK;
 }
 
+double Turbine::nacelle_rate_(const Kinematics &k) const {
+    Vec3 w = k.angular_velocity;
+    if (tower_.active()) w += k.orientation * tower_.top_angular_velocity();
+    return (k.orientation * rotor_.shaft_axis()).dot(w);
+}
+
+FreeSpin Turbine::free_spin_(const Kinematics &k) {
+    FreeSpin spin;
+    if (controller_ && blades_.active() && !drivetrain_.flexible()) {
+        spin.drivetrain = &drivetrain_;
+        spin.torque = drivetrain_.net_torque(aero_torque_, generator_torque_);
+        spin.axis = k.orientation * rotor_.shaft_axis();
+    }
+    return spin;
+}
+
 void Turbine::advance(const Kinematics &k, double h, double weight) {
     if (controller_) {
         for (int i = 0; i < model_.num_blades; ++i) inputs.pitch[i] = actuators_[i].step(h, io_.pitch_demand[i]);
         generator_torque_ = io_.generator_torque_demand;
-        const double spin = drivetrain_.spin_momentum();
-        drivetrain_.step(h, aero_torque_, generator_torque_);
-        spin_momentum_rate_ = h > 0.0 ? (drivetrain_.spin_momentum() - spin) / h : 0.0;
+    }
+    const double momentum = drivetrain_.spin_momentum();
+    const FreeSpin spin = free_spin_(k);  // before the step: the torques of the last evaluation
+    if (blades_.active()) {
+        step_structure(tower_, blades_, h, k, tower_forcing_, weight, spin);
+    } else {
+        tower_.step(h, k, tower_forcing_, weight);
+    }
+    if (controller_) {
+        if (!spin.drivetrain) drivetrain_.step(h, aero_torque_, generator_torque_, nacelle_rate_(k));
+        spin_momentum_rate_ = (drivetrain_.spin_momentum() - momentum) / h;
         inputs.azimuth = drivetrain_.azimuth();
         inputs.omega = drivetrain_.rotor_speed();
     } else {
         inputs.azimuth = std::fmod(inputs.azimuth + inputs.omega * h, 2.0 * kPi);
         drivetrain_.reset(inputs.azimuth, inputs.omega);  // held at the prescribed speed: no spin rate
     }
-    tower_.step(h, k, tower_forcing_, weight);
-    blades_.step(h);
     time_ += h;
     evaluate(k, h);
 }
@@ -171,11 +204,12 @@ int Turbine::start(const Kinematics &k, double t0, std::string &error) {
     tower_.start(k, tower_forcing_);  // at rest; its accelerations follow once the rotor's loads are known
     blades_.start();                  // the same
     evaluate(k, 0.0);
-    if (tower_.active()) {
+    if (blades_.active()) {
+        start_structure(tower_, blades_, k, tower_forcing_, FreeSpin{});
+    } else if (tower_.active()) {
         tower_.start(k, tower_forcing_);
-        finish_loads(k);
     }
-    blades_.start();
+    if (tower_.active()) finish_loads(k);
     if (controller_) {
         controller_dt_ = requested_controller_dt_ > 0.0 ? requested_controller_dt_ : dt;
         io_.pitch_demand[0] = io_.pitch_demand[1] = io_.pitch_demand[2] = inputs.pitch[0];

@@ -16,6 +16,7 @@
 #include "model.hpp"
 #include "rotor.hpp"
 #include "state_io.hpp"
+#include "structure.hpp"
 #include "tower.hpp"
 #include "wind.hpp"
 
@@ -63,6 +64,8 @@ class Turbine {
     void tower_channels(const Kinematics &k);  // TwrBs*, YawBrTD*: at the end of a start or step
     void blade_channels();                     // OoPDefl1, IPDefl1, RootM*c1: the same
     void advance(const Kinematics &k, double h, double weight);
+    FreeSpin free_spin_(const Kinematics &k);  // the rotor in the structure's solve, if it turns free
+    double nacelle_rate_(const Kinematics &k) const;  // the nacelle's angular velocity about the shaft
     int call_controller(int status, const Kinematics &k, std::string &error);
 
     TurbineModel model_;

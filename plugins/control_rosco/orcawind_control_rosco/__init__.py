@@ -95,6 +95,9 @@ BASELINE_OPTIONS = {
     "min_pitch": Option("number", 0.0, "fine pitch", "deg"),
     "max_pitch": Option("number", 90.0, "feathered pitch", "deg"),
     "max_pitch_rate": Option("number", 2.0, "pitch rate limit", "deg/s", positive=True),
+    "speed_filter": Option(
+        "number", 0.25, "corner frequency of the low-pass filter on the measured generator speed", "Hz", positive=True
+    ),
     "dt": Option("number", None, "communication interval; default: the turbine step", "s", positive=True),
 }
 
@@ -115,13 +118,21 @@ class Baseline:
         self.min_pitch, self.max_pitch = np.radians(o["min_pitch"]), np.radians(o["max_pitch"])
         self.max_rate = np.radians(o["max_pitch_rate"])
         self.dt = o["dt"] or 0.0
-        self.pitch = self.integral = 0.0
+        self.corner = 2.0 * np.pi * o["speed_filter"]  # rad/s
+        self.pitch = self.integral = self.speed = 0.0
 
     def attach(self, turbine: Turbine, model: TurbineModel) -> None:
         turbine.set_controller(self.control, self.dt)
 
     def control(self, io) -> int:
-        speed = io.generator_speed
+        # The measured speed through Jonkman's single-pole low-pass (section 7.1): the drivetrain's and the
+        # blades' edgewise vibration would otherwise reach the torque and the pitch.
+        if io.status == 0:
+            self.speed = io.generator_speed
+        else:
+            alpha = np.exp(-self.corner * io.dt)
+            self.speed = alpha * self.speed + (1.0 - alpha) * io.generator_speed
+        speed = self.speed
         error = speed - self.rated_speed
         schedule = 1.0 / (1.0 + self.pitch / self.theta_k)
         if io.status == 0:  # start from the turbine's pitch, the integral matching it
