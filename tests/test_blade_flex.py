@@ -223,7 +223,7 @@ def test_parked_blade_modes_against_openfast_decay(tmp_path):
     """OpenFAST's pitch decay (parked, feathered at 90 deg, still air and water, the platform released
     from 5 deg pitch) rings the blades; feathered, the flap mode moves them in the rotor plane (IPDefl1)
     and the edge mode out of it (OoPDefl1). The same decay here, blades and tower flexible: the largest
-    spectral peaks of IPDefl1 (0.45-0.65 Hz) and OoPDefl1 (0.6-0.95 Hz) within 3 % of OpenFAST's, that
+    spectral peaks of IPDefl1 (0.5-0.65 Hz) and OoPDefl1 (0.6-0.95 Hz) within 3 % of OpenFAST's, that
     is of ElastoDyn's first flap and edge modes at 0 rpm from the same blade file. (Its edge peak, 0.725
     Hz, confirms the file's edge stiffness; the 0.642 Hz of the IEA report belongs to another model.)"""
     from conftest import reference_series
@@ -250,7 +250,9 @@ pitch = 90.0
     ours = orcawind.simulate(orcawind.load_case(path))
     theirs = reference_series("decay_pitch")
 
-    for channel, mode, lo, hi in (("IPDefl1", "flap 1", 0.45, 0.65), ("OoPDefl1", "edge 1", 0.6, 0.95)):
+    # IPDefl1's band starts above the floating tower modes' 0.45 Hz, which the blades' coupling to the tower
+    # top shows in it (OpenFAST's too).
+    for channel, mode, lo, hi in (("IPDefl1", "flap 1", 0.5, 0.65), ("OoPDefl1", "edge 1", 0.6, 0.95)):
         mine, openfast = (welch_peak(r["Time"], r[channel], lo, hi) for r in (ours, theirs))
         print(f"{mode} parked: {mine:.4f} Hz, OpenFAST {openfast:.4f} Hz ({100 * (mine / openfast - 1):+.1f} %)")
         assert mine == pytest.approx(openfast, rel=0.03), mode

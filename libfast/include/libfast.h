@@ -57,8 +57,9 @@
  * With flexible blades (model keys blade_flap_dof1/2, blade_edge_dof: ElastoDyn's
  * flap 1/2 and edge 1 modes of every blade, the blade elements on the
  * deflected blades) the loads hold the aerodynamic forces at the deflected
- * nodes, the moment of the deflected blades' apparent weight and the
- * inertial reaction of their elastic motion; tower, blades and (under a
+ * nodes and what the deflection adds to the rigid rotor (to first order:
+ * the inertial reaction of its motion, the apparent weight and the hub's
+ * rigid-motion load on the deflected masses); tower, blades and (under a
  * controller) the rotor's spin are solved as one structure. Blade 1's tip
  * deflection and root moments (OoPDefl1, IPDefl1, RootMxc1, RootMyc1) are
  * output channels. RotSpeed, GenSpeed and the controller's speeds are

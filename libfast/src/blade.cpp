@@ -216,17 +216,6 @@ void Blades::accept(int blade, double h, const Vec3 &q) {
     q_[blade] = q;
 }
 
-void Blades::step(double h) {
-    if (!active_ || !(h > 0.0)) return;
-    for (int k = 0; k < blades_; ++k) {
-        Mat3 a;
-        Vec3 b;
-        newmark_system(k, h, a, b);
-        mask_(a, b);
-        accept(k, h, a.partialPivLu().solve(b));
-    }
-}
-
 Eigen::Matrix<double, 3, 4> Blades::coupling(int blade, const std::array<Vec3, 4> &translation,
                                              const std::array<Vec3, 4> &rotation, const Vec3 &pivot) const {
     const Frame &f = frames_[blade];
@@ -240,14 +229,27 @@ Eigen::Matrix<double, 3, 4> Blades::coupling(int blade, const std::array<Vec3, 4
     return out;
 }
 
-void Blades::inertial_reaction(const Vec3 &about, Vec3 &force, Vec3 &moment) const {
-    force.setZero(), moment.setZero();
+void Blades::elastic_loads(const Vec3 &about, Loads &total, Loads &relative) const {
+    total = relative = Loads{};
     if (!active_) return;
     for (int k = 0; k < blades_; ++k) {
         const Frame &f = frames_[k];
-        const Vec3 p = global_(k, combine_(qdd_[k], first_)), d = global_(k, combine_(qdd_[k], second_));
-        force -= p;
-        moment -= (f.apex - about).cross(p) + f.axes.col(2).cross(d);
+        const Vec3 w = f.angular_velocity, alpha = f.angular_acceleration;  // the rigid motion's
+        const Vec3 g = gravity_ - f.acceleration - base_acceleration_;        // apparent gravity at the apex
+        const Vec3 arm = f.apex - about, z = f.axes.col(2);
+        // The mass-weighted deflection (sum m u) and its moment along the blade (sum m r u), with the
+        // relative rates of both.
+        const Vec3 s = global_(k, combine_(q_[k], first_)), d = global_(k, combine_(q_[k], second_));
+        const Vec3 sd = global_(k, combine_(qd_[k], first_)), dd = global_(k, combine_(qd_[k], second_));
+        const Vec3 sr = global_(k, combine_(qdd_[k], first_)), dr = global_(k, combine_(qdd_[k], second_));
+        // Their accelerations in the inertial frame.
+        const Vec3 as = sr + 2.0 * w.cross(sd) + alpha.cross(s) + w.cross(w.cross(s));
+        const Vec3 ad = dr + 2.0 * w.cross(dd) + alpha.cross(d) + w.cross(w.cross(d));
+        total.force -= as;
+        total.moment += s.cross(g) - d.cross(alpha.cross(z)) - d.cross(w.cross(w.cross(z))) - arm.cross(as) -
+                        z.cross(ad);
+        relative.force -= sr;
+        relative.moment -= arm.cross(sr) + z.cross(dr);
     }
 }
 
@@ -266,16 +268,6 @@ Vec3 Blades::root_moment(int blade) const {
         moment += (rho - Vec3(0.0, 0.0, root_)).cross(element_mass_[e] * (g - inertial));
     }
     return aero_root_moment_[blade] + f.axes * moment;
-}
-
-Vec3 Blades::weight_moment() const {
-    Vec3 out = Vec3::Zero();
-    if (!active_) return out;
-    for (int k = 0; k < blades_; ++k) {
-        const Vec3 shift = global_(k, combine_(q_[k], first_));
-        out += shift.cross(gravity_ - frames_[k].acceleration - base_acceleration_);
-    }
-    return out;
 }
 
 }  // namespace lf

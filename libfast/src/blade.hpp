@@ -9,9 +9,10 @@
 // the axial tension from the centrifugal and apparent-gravity loads, the spin softening of the
 // deflection across the spin axis, the gyroscopic coupling of the spin about the blade axis, and the
 // forcing of the apparent gravity, the angular acceleration and the centrifugal load of a coned blade.
-// The aerodynamic forces of the rotor's nodes are the generalized forces. Each blade's three
-// coordinates are integrated with Newmark's average-acceleration rule (implicit, unconditionally
-// stable) with the frame and the aerodynamic forces of the last rotor evaluation.
+// The aerodynamic forces of the rotor's nodes are the generalized forces. The blades' coordinates are
+// integrated with Newmark's average-acceleration rule (implicit, unconditionally stable), with the
+// frame and the aerodynamic forces of the last rotor evaluation, in one system with the tower and the
+// rotor's spin (structure.hpp).
 //
 // Frames: a blade frame has x along the flapwise principal direction at zero structural twist (the
 // coned out-of-plane direction turned by the pitch), y the edgewise one (towards the trailing edge),
@@ -59,13 +60,12 @@ class Blades {
 
     // At rest (q = q' = 0), the accelerations from the forcing of the evaluation at the start.
     void start();
-    // Advance by h with the frames and forces of the last evaluation.
-    void step(double h);
 
-    // The same step in parts, for a solve coupled with the tower (structure.hpp). The frames then hold
-    // the rigid motion of the hub only, and the tower top's elastic acceleration enters through
-    // coupling(). Newmark's system a q = b of one blade (unmasked; h = 0: the start, a = M, b the
-    // forcing), its history c0 q + c1 q' + q'', and the solved coordinates accepted.
+    // A step, solved with the tower and the rotor's spin (structure.hpp), with the frames and forces of
+    // the last evaluation. The frames hold the rigid motion of the hub only; the tower top's elastic
+    // acceleration and the spin acceleration enter through coupling(). Newmark's system a q = b of one
+    // blade (unmasked; h = 0: the start, a = M, b the forcing), its history c0 q + c1 q' + q'', and the
+    // solved coordinates accepted.
     void newmark_system(int blade, double h, Mat3 &a, Vec3 &b) const;
     Vec3 history(int blade, double h) const { return (4.0 / (h * h)) * q_[blade] + (4.0 / h) * qd_[blade] + qdd_[blade]; }
     void accept(int blade, double h, const Vec3 &q);
@@ -82,18 +82,22 @@ class Blades {
     void set_base_acceleration(const Vec3 &acceleration, const Vec3 &angular_acceleration) {
         base_acceleration_ = acceleration, base_angular_acceleration_ = angular_acceleration;
     }
-    // The inertial reaction of the blades' elastic accelerations: force and moment about `about`
-    // (global), what the hub feels beyond the rigid rotor.
-    void inertial_reaction(const Vec3 &about, Vec3 &force, Vec3 &moment) const;
+    // What the blades' elastic deflection adds to the loads on the hub beyond the rigid rotor, to first
+    // order in the deflection (force, and moment about `about`; global): the inertial reaction of the
+    // deflection's motion in the inertial frame (its rate of change relative to the blade, Coriolis,
+    // angular-acceleration and centripetal parts), and the apparent weight and the rigid motion's
+    // inertial load on the deflected masses. `relative` takes the part of the relative accelerations
+    // alone (what a coupled tower takes in the structure's solve).
+    struct Loads {
+        Vec3 force = Vec3::Zero(), moment = Vec3::Zero();
+    };
+    void elastic_loads(const Vec3 &about, Loads &total, Loads &relative) const;
 
     // Outputs of one blade: tip deflection (global), and the moment about the blade root of the
     // aerodynamic forces, gravity and inertia (rigid and elastic motion) of the blade outboard of it.
     Vec3 tip_displacement(int blade) const { return global_(blade, combine_(q_[blade], tip_shape_)); }
     Vec3 root_moment(int blade) const;
     const Frame &frame(int blade) const { return frames_[blade]; }
-    // The moment of the apparent weight of the deflected blades (what the elastic deflection adds to
-    // the rigid rotor mass the host carries), global.
-    Vec3 weight_moment() const;
 
     // The evolving state for a checkpoint: the coordinates, and the frames and generalized aerodynamic
     // loads of the last rotor evaluation, which the next step integrates with.

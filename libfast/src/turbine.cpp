@@ -30,10 +30,9 @@ void Turbine::evaluate(const Kinematics &k, double h) {
     rotor_.evaluate(k, wind, time_, h, inputs, loads_, channels_, flex ? &tower_ : nullptr, &blades_);
     aero_torque_ = channels_[kRtAeroMxh];
     Vec3 spin_moment = Vec3::Zero();
-    const Vec3 blade_weight = blades_.weight_moment();  // of the deflected blades, zero when rigid
-    Vec3 blade_force, blade_moment;  // the inertial reaction of their elastic motion
-    blades_.inertial_reaction(k.position, blade_force, blade_moment);
-    for (int i = 0; i < 3; ++i) loads_[i] += blade_force[i], loads_[3 + i] += blade_weight[i] + blade_moment[i];
+    Blades::Loads elastic, relative;  // of the deflected blades (zero when rigid), about the base
+    blades_.elastic_loads(k.position, elastic, relative);
+    for (int i = 0; i < 3; ++i) loads_[i] += elastic.force[i], loads_[3 + i] += elastic.moment[i];
     if (model_.spin_reaction) {
         // The nacelle feels -dH/dt of the spin H = spin_momentum * xs: H's rate along the shaft and
         // its turning with the body (gyroscopic); the host's rigid body holds the rest of the rotor.
@@ -53,18 +52,22 @@ void Turbine::evaluate(const Kinematics &k, double h) {
         }
     }
     if (flex) {  // the loads on the RNA about the deflected top, for the next tower step
+        // The blades' elastic loads but for the relative accelerations' part, which the structure's
+        // solve couples. About the shaft of a free rotor the nacelle feels only the generator: the
+        // elastic loads' torque there is the rotor's, and spin_moment took the coupled part from the
+        // rotor's rigid spin, so that part is given back.
         const Vec3 top = k.orientation * (Vec3(0.0, 0.0, tower_.length()) + tower_.top_displacement());
-        tower_forcing_.top_force = rotor_.rotor_force();
-        tower_forcing_.top_moment = rotor_.rotor_moment() + spin_moment + blade_weight - top.cross(rotor_.rotor_force());
+        const Vec3 force = rotor_.rotor_force() + elastic.force - relative.force;
+        Vec3 moment = rotor_.rotor_moment() + spin_moment + elastic.moment - relative.moment;
         if (controller_) {
-            // The blades' elastic reaction reaches the tower top through the structure's solve, but
-            // not about the shaft of a free rotor: there the nacelle feels only the generator, so the
-            // torque the blades' edgewise motion takes from the rotor's spin is the rotor's, not the
-            // nacelle's. (spin_moment took it from the rotor's rigid spin.)
             const Vec3 xs = k.orientation * rotor_.shaft_axis();
             const Vec3 apex = blades_.frame(0).apex - k.position;
-            tower_forcing_.top_moment += xs * xs.dot(blade_moment - apex.cross(blade_force));
+            const double explicit_torque = xs.dot(elastic.moment - relative.moment - apex.cross(elastic.force - relative.force));
+            const double coupled_torque = xs.dot(relative.moment - apex.cross(relative.force));
+            moment += (coupled_torque - explicit_torque) * xs;
         }
+        tower_forcing_.top_force = force;
+        tower_forcing_.top_moment = moment - top.cross(force);
     }
     std::memcpy(aero_loads_, loads_, sizeof loads_);
     finish_loads(k);
