@@ -261,7 +261,9 @@ int lf_step(lf_turbine *t, double t_end);
  *      mass matrix, S from lf_load_sensitivity(h) (the
  *      tower-base frame at rest: the reaction about the base, from the
  *      base's acceleration [a; alpha] at the end of the step; row-major
- *      6x6; zeros for a rigid tower or tower_inertial_loads 0);
+ *      6x6; zeros for a rigid tower or tower_inertial_loads 0; the
+ *      tower's share only: the flexible blades' reaction follows the base
+ *      acceleration too, and is not in it yet);
  *   3. lf_correct with the solved end state in the bound kinematics array:
  *      libfast moves the tower's modes to where that state would have
  *      taken them (they are linear in the base acceleration) and starts the
