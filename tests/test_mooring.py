@@ -396,6 +396,32 @@ def test_constant_tension_and_payout_winches():
     assert abs(start - system.point_state(3)[0][2] - 10.0) < 0.05
 
 
+def test_a_damped_wire_snaps_taut_without_a_jump():
+    """A wire with internal damping, both ends driven: taut and slow, its tension is EA e + c e'; as it
+    snaps taut the damping's share is bounded by the stretch's, so the tension grows from zero with
+    the stretch (a Kelvin-Voigt wire would jump to c e' at first contact); unloading fast, it goes
+    slack (the wire cannot push)."""
+    ea, damping, length = 1.0e9, 1.0e7, 80.0
+    points = [PointSpec(COUPLED, (0.0, 0.0, -5.0)), PointSpec(COUPLED, (0.0, 0.0, -5.0 - length))]
+    system = LumpedSystem(Environment(9.81, 1025.0, 500.0), points, [])
+    winch = system.add_winch([0, 1], "fixed", ea=ea, damping=damping, length=length)
+
+    def tension(stretch: float, rate: float) -> float:
+        ends = np.array([[0.0, 0.0, -5.0], [0.0, 0.0, -5.0 - length - stretch]])
+        system.set_coupled(ends, np.array([[0.0, 0.0, 0.0], [0.0, 0.0, -rate]]))
+        system.step(0.01, commit=True)
+        return system.winch_state(winch)[0]
+
+    elastic = ea * 0.05 / length  # 5 cm of stretch: 625 kN
+    assert tension(0.05, 1.0) == pytest.approx(elastic + damping * 1.0 / length, rel=1e-9)  # 125 kN damping
+    assert tension(0.05, -1.0) == pytest.approx(elastic - damping * 1.0 / length, rel=1e-9)
+    assert tension(0.05, 10.0) == pytest.approx(2 * elastic, rel=1e-9)  # bounded by the stretch's pull
+    assert tension(0.05, -10.0) == 0.0
+    snaps = [tension(s, 2.0) for s in (1e-2, 1e-4, 1e-6)]  # 2 m/s, closing in on first contact
+    assert snaps == pytest.approx([2 * ea * s / length for s in (1e-2, 1e-4, 1e-6)], rel=1e-6)  # not 250 kN
+    assert tension(-1e-6, 2.0) == 0.0
+
+
 def test_winch_from_a_case_file(tmp_path):
     """The case file's [[mooring.winches]]: over the deck's mooring, a clump on a wire from a drum over
     two pulleys on the platform; WINCHTEN1 is its submerged weight, POINT9PZ its depth, and the

@@ -412,10 +412,19 @@ void System::evaluate(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Lo
         if (winch.mode == LM_WINCH_TENSION) {
             tension = elastic = winch.value;
         } else if (length > unstretched && unstretched > 0) {
+            // The damping's force is bounded by the stretch's: the wire cannot push, and as it snaps taut
+            // its tension grows from zero instead of jumping by the damping's force at first contact (a
+            // jump in the step's end loads that the host's Newton iterations could not straddle).
             elastic = winch.ea * (length - unstretched) / unstretched;
-            tension = elastic + winch.damping * rate / unstretched;
-            dt_dl = winch.ea / unstretched, dt_drate = winch.damping / unstretched;
-            if (tension < 0) tension = dt_dl = dt_drate = 0;  // the damping cannot push
+            const double viscous = winch.damping * rate / unstretched;
+            dt_dl = winch.ea / unstretched;
+            if (std::abs(viscous) < elastic) {
+                tension = elastic + viscous;
+                dt_drate = winch.damping / unstretched;
+            } else {
+                tension = viscous > 0 ? 2.0 * elastic : 0.0;
+                dt_dl = viscous > 0 ? 2.0 * dt_dl : 0.0;
+            }
         }
         out.winch_tension[w] = tension;
         out.winch_unstretched[w] = winch.mode == LM_WINCH_TENSION ? length : unstretched;
