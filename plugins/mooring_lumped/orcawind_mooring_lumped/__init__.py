@@ -57,7 +57,9 @@ WINCH = {
     "rate": Option("number", 0.0, "payout: rate of the unstretched length", "m/s"),
     "tension": Option("number", 0.0, "tension: the winch's constant tension", "N", minimum=0.0),
     "ea": Option("number", 1.0e9, "fixed, payout: axial stiffness of the wire", "N", positive=True),
-    "damping": Option("number", 0.0, "fixed, payout: axial damping, as BA (its force at most the stretch's, EA e)", "N s", minimum=0.0),
+    "damping": Option(
+        "number", 0.0, "fixed, payout: axial damping, as BA (its force at most the stretch's, EA e)", "N s", minimum=0.0
+    ),
 }
 OPTIONS = {
     **SOURCE_OPTIONS,
