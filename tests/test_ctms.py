@@ -199,18 +199,18 @@ def test_simplified_line1_law_is_fig14():
 def test_the_implicit_scheme_runs_through_the_clump_lifting_off():
     """The full CTMS in its storm: the implicit step alone (whole steps, no splitting) runs through the
     clump's lift-offs (it stopped at about 11 s before its Newton iterations were globalised), and in 4
-    pieces per step it agrees with the explicit reference."""
+    pieces per step (the example's scheme) it agrees with the explicit reference, RK2 at 1 ms."""
     import orcawind
     from orcawind.errors import OrcawindError
 
     case = EXAMPLE / "ctms_full.toml"
     common = ["simulation.tmax=30", "output.channels=[]"]
-    whole = orcawind.simulate(orcawind.load_case(case, [*common, "mooring.scheme=implicit", "mooring.max_pieces=1"]))
+    whole = orcawind.simulate(orcawind.load_case(case, [*common, "mooring.pieces=1", "mooring.max_pieces=1"]))
     assert whole["Time"][-1] == pytest.approx(30.0)
     split = orcawind.simulate(
         orcawind.load_case(case, [*common, "mooring.scheme=implicit", "mooring.pieces=4", "mooring.max_pieces=64"])
     )
-    reference = orcawind.simulate(orcawind.load_case(case, common))  # the example's explicit scheme
+    reference = orcawind.simulate(orcawind.load_case(case, [*common, "mooring.scheme=explicit"]))
     for channel in ("PtfmSurge", "PtfmPitch", "FAIRTEN1", "FAIRTEN2"):
         a, b = split[channel], reference[channel]
         assert abs(a.mean() / b.mean() - 1) < 0.01, channel

@@ -3,7 +3,7 @@ weight) and the simplified one the paper ran in OpenFAST (fixed-length lines, Li
 triphasic EA of Fig. 14) in the same wind and sea, then write the equivalents of paper Figs. 15-18,
 a layout drawing and the statistics table of README.md.
 
-    python examples/ctms/compare.py                  # both runs (7-9 min each on one core), then plots
+    python examples/ctms/compare.py                  # both runs (1-2 min each on one core), then plots
     python examples/ctms/compare.py --reuse          # plots and table again from the recordings kept
     python examples/ctms/compare.py --tmax 800       # a shorter look (statistics after the first 200 s)
 
@@ -208,7 +208,8 @@ def markdown(table, data, walls, tmax: float) -> str:
     for channel, kind, unit, paper in rows:
         scale = 1e-3 if unit == "kN" else 1.0
         a, b = full[channel][kind], simple[channel][kind]
-        lines.append(f"| {channel} ({unit}) | {kind} | {a * scale:.2f} | {b * scale:.2f} | {percent(b, a)} | {paper} |")
+        versus = "n/a" if kind == "min" else percent(b, a)  # a trough near zero: no ratio means anything
+        lines.append(f"| {channel} ({unit}) | {kind} | {a * scale:.2f} | {b * scale:.2f} | {versus} | {paper} |")
     d = data["full"]
     rise = d["POINT6PZ"] - (d["PtfmHeave"] + HANG)  # above where the auxiliary chain holds it
     limiter = max(full[f"WINCHTEN{k}"]["max"] for k in (4, 5, 6))
