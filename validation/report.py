@@ -17,6 +17,8 @@ import json
 import os
 import platform
 import subprocess
+import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -48,6 +50,21 @@ RIGID = ("turbines.T1.tower_flexible=false", "turbines.T1.blade_flexible=false")
 
 def run(path: Path, *overrides: str) -> dict[str, np.ndarray]:
     return orcawind.simulate(orcawind.load_case(path, list(overrides))).channels
+
+
+def run_elsewhere(env: dict[str, str], path: Path, *overrides: str) -> dict[str, np.ndarray]:
+    """The same run in a fresh interpreter with `env` set before numpy loads (OpenBLAS reads its thread
+    count then)."""
+    code = (
+        "import sys, numpy as np, orcawind; "
+        "r = orcawind.simulate(orcawind.load_case(sys.argv[1], sys.argv[3:])); np.savez(sys.argv[2], **r.channels)"
+    )
+    with tempfile.TemporaryDirectory() as folder:
+        out = Path(folder) / "run.npz"
+        command = [sys.executable, "-c", code, str(path), str(out), *overrides]
+        subprocess.run(command, check=True, capture_output=True, env={**os.environ, **env})
+        with np.load(out) as data:
+            return {k: data[k] for k in data.files}
 
 
 def reference(case: str) -> dict:
@@ -92,6 +109,7 @@ def section_case_b() -> tuple[str, dict]:
         "default": run(CASE_B_DEV),
         "paper": run(CASE_B_DEV, "simulation.turbine_loads=terminal", "simulation.kinematics=held"),
         "perturbed": run(CASE_B_DEV, "simulation.newton_tolerance=1e-6"),
+        "threads": run_elsewhere({"OPENBLAS_NUM_THREADS": "2"}, CASE_B_DEV),
         "rigid": run(CASE_B_DEV, *RIGID),
     }
     ours = late(runs["default"], WINDOW)
@@ -117,23 +135,23 @@ def section_case_b() -> tuple[str, dict]:
         "",
         "### How much the statistics move when nothing physical changes",
         "",
-        "The same run with the paper's coupling (terminal-sub-step loads, kinematics held at t_n), and",
-        "with Newton's tolerance 100× tighter (no change: the steps are converged). A perturbation at the",
-        "solver's tolerance can still move these statistics by a few per cent: ROSCO's switching logic",
-        "(torque-region changes, the pitch saturation at fine pitch) turns it into another trajectory",
-        "after a few hundred seconds (a change of when Newton's matrix is refreshed moved RotSpeed's std",
-        "by 2.6 % in development), so part of any difference from OpenFAST at this level is not physics.",
+        "The same run with the paper's coupling (terminal-sub-step loads, kinematics held at t_n), with",
+        "Newton's tolerance 100× tighter, and with numpy's OpenBLAS on two threads instead of the one this",
+        "report (and the benchmarks) give it: the same arithmetic summed in another order. A perturbation",
+        "at the rounding or the solver's tolerance can move these statistics by a few per cent: ROSCO's",
+        "switching logic (torque-region changes, the pitch saturation at fine pitch) turns it into another",
+        "trajectory after a few hundred seconds, so part of any difference from OpenFAST at this level is",
+        "not physics.",
         "",
-        "| channel | std, default | std, paper's coupling | Δ | std, tolerance 1e-6 | Δ |",
-        "|---|---|---|---|---|---|",
+        "| channel | std, default | paper's coupling | Δ | tolerance 1e-6 | Δ | OpenBLAS on 2 threads | Δ |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     base = late(runs["default"], WINDOW)
-    paper, tight = late(runs["paper"], WINDOW), late(runs["perturbed"], WINDOW)
+    others = [late(runs[k], WINDOW) for k in ("paper", "perturbed", "threads")]
     for name in CHANNELS:
-        s0, s1, s2 = base[name].std(), paper[name].std(), tight[name].std()
-        text.append(
-            f"| {name} | {fmt(s0)} | {fmt(s1)} | {pct(relative(s1, s0))} | {fmt(s2)} | {pct(relative(s2, s0))} |"
-        )
+        s0 = base[name].std()
+        cells = [f"{fmt(o[name].std())} | {pct(relative(o[name].std(), s0))}" for o in others]
+        text.append(f"| {name} | {fmt(s0)} | " + " | ".join(cells) + " |")
     rigid = late(runs["rigid"], WINDOW)
     text += [
         "",
