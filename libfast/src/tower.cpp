@@ -37,7 +37,7 @@ Tower::Tower(const TurbineModel &m)
     const double ct = std::cos(m.shaft_tilt), st = std::sin(m.shaft_tilt);
     const Vec3 xs(ct, 0.0, st);
     shaft_ = xs;
-    spin_ = (m.num_blades * m.blade_inertia + m.hub_inertia + m.generator_inertia) * xs * xs.transpose();
+    spin_inertia_ = m.num_blades * m.blade_inertia + m.hub_inertia + m.generator_inertia;
     const Vec3 apex = Vec3(0.0, 0.0, m.twr2shft) + m.overhang * xs;
     std::vector<Body> bodies;
     bodies.push_back({m.yaw_bearing_mass, Vec3::Zero(), Mat3::Zero()});
@@ -186,12 +186,13 @@ void Tower::hold_rotor(bool held) {
     if (held == rotor_held_) return;
     rotor_held_ = held;
     const double sign = held ? 1.0 : -1.0;
+    const Mat3 spin = spin_inertia_ * shaft_ * shaft_.transpose();
     for (int a = 0; a < 4; ++a) {
-        h_[a] += sign * spin_ * w_[a];
-        for (int b = 0; b < 4; ++b) mass_(a, b) += sign * w_[a].dot(spin_ * w_[b]);
+        h_[a] += sign * spin * w_[a];
+        for (int b = 0; b < 4; ++b) mass_(a, b) += sign * w_[a].dot(spin * w_[b]);
     }
-    inertia_cm_sum_ += sign * spin_;
-    inertia_base_ += sign * spin_;
+    inertia_cm_sum_ += sign * spin;
+    inertia_base_ += sign * spin;
     update_momenta_();
 }
 

@@ -142,7 +142,7 @@ class Tower {
     double total_mass_ = 0.0;
     Vec3 first_moment_ = Vec3::Zero();
     Mat3 inertia_base_ = Mat3::Zero();
-    Mat3 spin_ = Mat3::Zero();                       // the rotor's spin inertia J xs xs^T
+    double spin_inertia_ = 0.0;                      // J, the rotor's about the shaft
     Vec3 shaft_ = Vec3::UnitX();                     // xs, tower-base frame
     Mat46 bt_ = Mat46::Zero();                       // B^T: rows [p_i; h_i], the forcing's gain on -[a; alpha]
     Mat46 sq_ = Mat46::Zero(), sqd_ = Mat46::Zero(), sqdd_ = Mat46::Zero();  // d(q, q', q'')/d target
