@@ -215,6 +215,45 @@ initial_velocity = [0, 0, 0, 20.0, 60.0, 30.0]
     assert np.ptp(energy) < 1e-6 * energy[0]
 
 
+def test_a_pitch_decay_does_not_depend_on_the_heading(tmp_path):
+    """The hull's restoring and damping are its own, whichever way it heads: a 5 deg pitch decay with
+    the hull turned 30 deg (no yaw stiffness, so it stays turned) follows the unturned one, pitch about
+    its own axis and no roll. Restoring taken on global angles would roll it by C55 pitch sin(30 deg)."""
+    isotropic = "extra_stiffness = [6.6e4, 6.6e4, 0.0, 0.0, 0.0, 0.0]"
+    runs = []
+    for heading in (0.0, 30.0):
+        case = platform_case(f"[0, 0, 0, 0, 5.0, {heading}]", tmax=120.0).replace(
+            f"extra_stiffness = {STIFFNESS}", isotropic
+        )
+        (tmp_path / f"heading{heading:.0f}").mkdir()
+        runs.append(run_case(tmp_path / f"heading{heading:.0f}", case))
+    straight, turned = runs
+    assert np.ptp(straight["PtfmPitch"]) > 8.0  # deg: it decays through several swings
+    assert np.abs(turned["PtfmYaw"] - 30.0).max() < 0.01
+    assert np.abs(turned["PtfmPitch"] - straight["PtfmPitch"]).max() < 0.01  # deg, of a 5 deg decay
+    assert np.abs(turned["PtfmRoll"] - straight["PtfmRoll"]).max() < 0.01
+
+
+def test_strip_theory_members_left_out_are_named(tmp_path):
+    """A HydroDyn file with Morison members: the run says they are not modelled, not silently."""
+    deck = Path(str(rosco_deck(DECK))).parent
+    for source in deck.iterdir():
+        if source.is_file():
+            (tmp_path / source.name).symlink_to(source)
+    hydro = tmp_path / f"{DECK}_HydroDyn.dat"
+    text = hydro.read_text().replace("0           NMembers", "2           NMembers")
+    hydro.unlink()
+    hydro.write_text(text)
+    (tmp_path / "HydroData").symlink_to(deck / "HydroData")
+    case = platform_case(tmax=0.4, extra=f'model = "{tmp_path / DECK}.fst"')
+    (tmp_path / "case.toml").write_text(case)
+    from orcawind import load_case
+    from orcawind.coupling import Simulation
+
+    notes = Simulation(load_case(tmp_path / "case.toml")).notes
+    assert any("2 strip-theory members (NMembers) are not modelled" in note for note in notes), notes
+
+
 @pytest.mark.parametrize(
     "suffix, edit, expected",
     [

@@ -27,6 +27,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 
 import orcawind  # noqa: E402
+from orcawind.bodies import euler_to_matrix  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -49,7 +50,22 @@ RIGID = ("turbines.T1.tower_flexible=false", "turbines.T1.blade_flexible=false")
 
 
 def run(path: Path, *overrides: str) -> dict[str, np.ndarray]:
-    return orcawind.simulate(orcawind.load_case(path, list(overrides))).channels
+    return openfast_angles(orcawind.simulate(orcawind.load_case(path, list(overrides))).channels)
+
+
+def openfast_angles(channels: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """PtfmRoll, PtfmPitch and PtfmYaw as ElastoDyn defines them, to compare like with like: the angles
+    its small-rotation matrix (SmllRotTrans) takes, n tan(a) for a turn by a about n, where ours are
+    Z-Y-X Euler angles. They differ at second order: by half pitch times yaw in roll (0.016 deg in Case B)."""
+    if "PtfmRoll" not in channels:
+        return channels
+    angles = np.radians(np.stack([channels["PtfmRoll"], channels["PtfmPitch"], channels["PtfmYaw"]], axis=1))
+    turns = np.array([euler_to_matrix(*row) for row in angles])
+    axis = np.stack(
+        [turns[:, 2, 1] - turns[:, 1, 2], turns[:, 0, 2] - turns[:, 2, 0], turns[:, 1, 0] - turns[:, 0, 1]], 1
+    )
+    small = np.degrees(axis / (np.trace(turns, axis1=1, axis2=2) - 1.0)[:, None])
+    return {**channels, "PtfmRoll": small[:, 0], "PtfmPitch": small[:, 1], "PtfmYaw": small[:, 2]}
 
 
 def run_elsewhere(env: dict[str, str], path: Path, *overrides: str) -> dict[str, np.ndarray]:
@@ -64,7 +80,7 @@ def run_elsewhere(env: dict[str, str], path: Path, *overrides: str) -> dict[str,
         command = [sys.executable, "-c", code, str(path), str(out), *overrides]
         subprocess.run(command, check=True, capture_output=True, env={**os.environ, **env})
         with np.load(out) as data:
-            return {k: data[k] for k in data.files}
+            return openfast_angles({k: data[k] for k in data.files})
 
 
 def reference(case: str) -> dict:
@@ -125,7 +141,9 @@ def section_case_b() -> tuple[str, dict]:
         f"statistics over t ≥ {WINDOW:g} s; case file `validation/openfast_case_b.toml`, default options",
         "(sub-step-averaged loads, extrapolated kinematics, 0.2 s host step, 0.02 s turbine step).",
         f"Targets: mean and std within 3 %, maximum within 5 % (✗ marks a miss); {met} of {3 * len(CHANNELS)} met."
-        " A value within a std of zero is compared in its units.",
+        " A value within a std of zero is compared in its units. Platform angles are compared as ElastoDyn"
+        " defines them (its small-rotation angles; orcawind records Z-Y-X Euler angles, which differ at second"
+        " order: roll by about half pitch times yaw).",
         "",
         comparison_table(ours, stats, CHANNELS, targeted=True),
         "",

@@ -7,6 +7,12 @@ the host's mass matrix (`added_mass`); the rest are the loads. First-order excit
 same wave components as the elevation. HydroDyn's additional AddF0, AddCLin, AddBLin and AddBQuad
 are applied about the platform reference point.
 
+The hydrostatic restoring C q is taken in the body's heading frame (the frame turned by its yaw), where
+its roll and pitch are the tilt it is linearised about, and turned back: it does not depend on where the
+hull heads. Applied to global angles instead, a pitched hull that yaws would restore its pitch about the
+global y axis, a roll moment C55 pitch yaw of no physical origin (at steady12's 3.6 deg pitch, 0.03 deg of
+roll). AddBLin and AddBQuad act on the body-axes velocity, as in HydroDyn (v4): hull coefficients.
+
 Bodies are independent by default (each its own WAMIT data, the deck's). Several bodies may instead
 share one multi-body WAMIT set (NBody > 1: .1, .3, .hst with 6 NBody DOFs; option `wamit`, each body
 its index `wamit_body`): a body's rows of it then couple it to every body its cross terms (A(inf),
@@ -21,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from orcawind import checkpoint
-from orcawind.bodies import BodyState
+from orcawind.bodies import BodyState, rot_z
 from orcawind.errors import DeckError, OrcawindError
 from orcawind.io.data import resolve
 from orcawind.io.openfast import DeckFile
@@ -82,9 +88,15 @@ OPTIONS = {
         length=2,
         minimum=0.0,
     ),
-    "additional_damping": Option("bool", True, "HydroDyn's AddBLin and AddBQuad (the deck's viscous damping)"),
+    "additional_damping": Option(
+        "bool", True, "HydroDyn's AddBLin and AddBQuad (the deck's viscous damping), on the body-axes velocity"
+    ),
     "extra_damping": Option(
-        "vector", [0.0] * 6, "diagonal linear damping added on top (N s/m, N m s/rad)", length=6, minimum=0.0
+        "vector",
+        [0.0] * 6,
+        "diagonal linear damping added on top, in body axes (N s/m, N m s/rad)",
+        length=6,
+        minimum=0.0,
     ),
     "extra_stiffness": Option(
         "vector",
@@ -117,6 +129,11 @@ class Cummins:
         if not fst_path.is_file():
             raise ctx.error("model", f"no such OpenFAST deck {str(fst_path)!r}")
         hd = DeckFile(DeckFile(fst_path).file("HydroFile"))
+        if (members := self._strip_members(hd)) > 0:
+            ctx.note(
+                f"{hd.path}: its {members} strip-theory members (NMembers) are not modelled; give the hull's "
+                "viscous damping as AddBQuad or `extra_damping`"
+            )
         rho, g = case.water_density, case.gravity
         ulen = hd.number("WAMITULEN")
         root = deck_root = Path(hd.path.parent / hd.string("PotFile"))
@@ -136,13 +153,13 @@ class Cummins:
         at = 6 * list(self.members).index(self.body)
         self.own = slice(at, at + 6)  # its own columns among them
         self.added_mass_infinite = radiation.added_mass_infinite[mine][:, self.columns]
-        self.hydrostatics = hydrostatics[mine][:, self.columns]  # on the motion of every body it couples
-        self.hydrostatics[:, self.own] += np.diag(opts["extra_stiffness"])
+        self.stiffness = hydrostatics[mine][:, self.columns]  # on the motion of every body it couples
+        self.restoring = self.stiffness[:, self.own].copy()  # its own: in its heading frame
+        self.stiffness[:, self.own] = np.diag(opts["extra_stiffness"]) + matrix_after(hd, "AddCLin")  # global
         self.volume = hd.number("PtfmVol0")
         self.cob = np.array([hd.number("PtfmCOBxt"), hd.number("PtfmCOByt")])
         self.buoyancy = rho * g * self.volume * np.array([0.0, 0.0, 1.0, self.cob[1], -self.cob[0], 0.0])
         self.preload = np.array([float(hd.lines[hd.find("AddF0") + k].split()[0]) for k in range(6)])
-        self.hydrostatics[:, self.own] += matrix_after(hd, "AddCLin")
         damping = opts["additional_damping"]
         self.linear_damping = (matrix_after(hd, "AddBLin") if damping else np.zeros((6, 6))) + np.diag(
             opts["extra_damping"]
@@ -158,9 +175,6 @@ class Cummins:
             self.h * np.arange(int(np.ceil(tmax / self.h)) + 1),
         )
         self._instant = 0.5 * self.h * kernel[0]  # the current velocity's weight (of every body it couples)
-        self._velocity_damping = self._instant.copy()
-        self._velocity_damping[:, self.own] = self.linear_damping + self._instant[:, self.own]
-        self._constant = self.buoyancy + self.preload
         markov = markov_parameters(kernel, self.h)
         if opts["radiation"] == "state-space":
             if len(self.members) > 1:
@@ -207,8 +221,8 @@ class Cummins:
         """Stiffness and damping estimates for the implicit solver's iteration matrix."""
         own = self.own
         damping = self.linear_damping + 2.0 * self.quadratic_damping * np.abs(self._velocity_now[own])[None, :]
-        cross = {key: (k, self._cross(self._instant)[key]) for key, k in self._cross(self.hydrostatics).items()}
-        return {self.body: (self.hydrostatics[:, own], damping + self._instant[:, own]), **cross}
+        cross = {key: (k, self._cross(self._instant)[key]) for key, k in self._cross(self.stiffness).items()}
+        return {self.body: (self.restoring + self.stiffness[:, own], damping + self._instant[:, own]), **cross}
 
     def _cross(self, rows: np.ndarray) -> dict[tuple[str, str], np.ndarray]:
         """The blocks of this body's rows (6 x 6 per body it couples) on the other bodies' motion."""
@@ -232,11 +246,23 @@ class Cummins:
     def trial_loads(self, t: float, bodies: Mapping[str, BodyState]) -> dict[str, np.ndarray]:
         """Loads at time t (within the current step) for trial body states, without committing them."""
         q, u = self._motion(bodies)
-        load = self._wave(t)[1:] + self._constant - self.hydrostatics @ q - self._velocity_damping @ u - self._past
-        own = u[self.own]
-        load -= self.quadratic_damping @ (np.abs(own) * own)
+        load = self._wave(t)[1:] + self.preload - self.stiffness @ q - self._instant @ u - self._past
+        load += self._restoring(q[self.own]) + self._damping(bodies[self.body].orientation, u[self.own])
         self._last_trial = (t, q, u, load)
         return {self.body: load}
+
+    def _restoring(self, q: np.ndarray) -> np.ndarray:
+        """Buoyancy and hydrostatic restoring, taken in the heading frame and turned back to global."""
+        heading = rot_z(q[5])
+        local = np.concatenate([heading.T @ q[:3], q[3:5], [0.0]])  # roll and pitch are its tilt there
+        load = self.buoyancy - self.restoring @ local
+        return np.concatenate([heading @ load[:3], heading @ load[3:]])
+
+    def _damping(self, orientation: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """AddBLin, AddBQuad and extra_damping on the body-axes velocity, turned back to global."""
+        v = np.concatenate([orientation.T @ u[:3], orientation.T @ u[3:]])
+        load = -(self.linear_damping @ v + self.quadratic_damping @ (np.abs(v) * v))
+        return np.concatenate([orientation @ load[:3], orientation @ load[3:]])
 
     def advance(self, t: float, bodies: Mapping[str, BodyState]) -> None:
         q, u = self._motion(bodies)
@@ -305,6 +331,13 @@ class Cummins:
                 raise ctx.error("wamit", f"{sharing[k]!r}, coupled to this one by {root}.1, must be free")
             members[sharing[k]] = k
         return members
+
+    @staticmethod
+    def _strip_members(hd: DeckFile) -> int:
+        try:
+            return int(hd.number("NMembers"))
+        except DeckError:  # a HydroDyn file of potential flow only
+            return 0
 
     @staticmethod
     def _velocity(state: BodyState) -> np.ndarray:
