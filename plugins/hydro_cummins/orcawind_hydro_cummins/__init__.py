@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from orcawind import checkpoint
-from orcawind.bodies import BodyState, rot_z
+from orcawind.bodies import BodyState
 from orcawind.errors import DeckError, OrcawindError
 from orcawind.io.data import resolve
 from orcawind.io.openfast import DeckFile
@@ -253,16 +253,19 @@ class Cummins:
 
     def _restoring(self, q: np.ndarray) -> np.ndarray:
         """Buoyancy and hydrostatic restoring, taken in the heading frame and turned back to global."""
-        heading = rot_z(q[5])
-        local = np.concatenate([heading.T @ q[:3], q[3:5], [0.0]])  # roll and pitch are its tilt there
+        c, s = np.cos(q[5]), np.sin(q[5])
+        local = q.copy()  # roll and pitch are its tilt there; its heading is 0
+        local[0], local[1], local[5] = c * q[0] + s * q[1], c * q[1] - s * q[0], 0.0
         load = self.buoyancy - self.restoring @ local
-        return np.concatenate([heading @ load[:3], heading @ load[3:]])
+        for i in (0, 3):
+            load[i], load[i + 1] = c * load[i] - s * load[i + 1], s * load[i] + c * load[i + 1]
+        return load
 
     def _damping(self, orientation: np.ndarray, u: np.ndarray) -> np.ndarray:
         """AddBLin, AddBQuad and extra_damping on the body-axes velocity, turned back to global."""
-        v = np.concatenate([orientation.T @ u[:3], orientation.T @ u[3:]])
-        load = -(self.linear_damping @ v + self.quadratic_damping @ (np.abs(v) * v))
-        return np.concatenate([orientation @ load[:3], orientation @ load[3:]])
+        v = (u.reshape(2, 3) @ orientation).ravel()  # rows R^T u, R^T w
+        load = self.linear_damping @ v + self.quadratic_damping @ (np.abs(v) * v)
+        return -(load.reshape(2, 3) @ orientation.T).ravel()
 
     def advance(self, t: float, bodies: Mapping[str, BodyState]) -> None:
         q, u = self._motion(bodies)
