@@ -232,7 +232,9 @@ def test_parked_blade_modes_against_openfast_decay(tmp_path):
 
     text = (ROOT / "examples" / "volturnus_decay" / "case.toml").read_text()
     text = text.replace("initial = [10.0, 0, 0, 0, 0, 0]", "initial = [0, 0, 0, 0, 5.0, 0]")
-    text = text.replace("[output]", """[environment.wind]
+    text = text.replace(
+        "[output]",
+        """[environment.wind]
 speed = 0.0
 reference_height = 150.0
 
@@ -243,7 +245,8 @@ model = "rosco:IEA-15-240-RWT-UMaineSemi"
 rotor_speed = 0.0
 pitch = 90.0
 
-[output]""")
+[output]""",
+    )
     text = re.sub(r"channels = \[", 'channels = ["OoPDefl1", "IPDefl1", ', text)
     path = tmp_path / "decay_pitch.toml"
     path.write_text(text)

@@ -7,6 +7,8 @@ import numpy as np
 import pytest
 from casebuild import run_case
 
+from orcawind import load_case
+from orcawind.coupling import Simulation
 from orcawind.errors import DeckError
 from orcawind.io.data import rosco_deck
 from orcawind.io.openfast import structure_mass
@@ -247,9 +249,6 @@ def test_strip_theory_members_left_out_are_named(tmp_path):
     (tmp_path / "HydroData").symlink_to(deck / "HydroData")
     case = platform_case(tmax=0.4, extra=f'model = "{tmp_path / DECK}.fst"')
     (tmp_path / "case.toml").write_text(case)
-    from orcawind import load_case
-    from orcawind.coupling import Simulation
-
     notes = Simulation(load_case(tmp_path / "case.toml")).notes
     assert any("2 strip-theory members (NMembers) are not modelled" in note for note in notes), notes
 

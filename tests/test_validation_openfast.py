@@ -73,7 +73,9 @@ def test_once_per_revolution_flap_moment(tmp_path, summary, speed):
     window = openfast["Time"] >= 200.0
     theirs = once_per_revolution(openfast["Azimuth"][window], openfast["RootMyc1"][window])
     ratio, phase = abs(mine) / abs(theirs), np.degrees(np.angle(mine / theirs))
-    print(f"{speed} m/s: 1P RootMyc1 {abs(mine):.0f} kN m, OpenFAST {abs(theirs):.0f} ({100 * (ratio - 1):+.1f} %), "
-          f"phase {phase:+.1f} deg")
+    print(
+        f"{speed} m/s: 1P RootMyc1 {abs(mine):.0f} kN m, OpenFAST {abs(theirs):.0f} ({100 * (ratio - 1):+.1f} %), "
+        f"phase {phase:+.1f} deg"
+    )
     assert ratio == pytest.approx(1.0, abs=0.05)
     assert abs(phase) < 5.0
