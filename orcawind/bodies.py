@@ -63,6 +63,14 @@ def matrix_to_euler(r: np.ndarray) -> tuple[float, float, float]:
     return float(roll), float(pitch), float(yaw)
 
 
+def small_rotation_angles(r: np.ndarray) -> np.ndarray:
+    """The angles OpenFAST's ElastoDyn reports and HydroDyn restores on for the rotations r (..., 3, 3,
+    body to global): n tan(a) for a turn by a about n, the inverse of its SmllRotTrans. They are roll,
+    pitch and yaw to first order and differ from Z-Y-X Euler angles at second (roll by pitch yaw / 2)."""
+    axis = np.stack([r[..., 2, 1] - r[..., 1, 2], r[..., 0, 2] - r[..., 2, 0], r[..., 1, 0] - r[..., 0, 1]], -1)
+    return axis / (np.trace(r, axis1=-2, axis2=-1) - 1.0)[..., None]
+
+
 def rotation_vector_matrix(v: np.ndarray) -> np.ndarray:
     """The rotation by |v| about v (Rodrigues)."""
     angle = float(np.sqrt(v @ v))

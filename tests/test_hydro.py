@@ -8,6 +8,7 @@ import pytest
 from casebuild import run_case
 
 from orcawind import load_case
+from orcawind.bodies import euler_to_matrix, small_rotation_angles
 from orcawind.coupling import Simulation
 from orcawind.errors import DeckError
 from orcawind.io.data import rosco_deck
@@ -201,8 +202,6 @@ initial = [0, 0, 0, 10.0, -20.0, 30.0]
 initial_velocity = [0, 0, 0, 20.0, 60.0, 30.0]
 """
     r = run_case(tmp_path, case)
-    from orcawind.bodies import euler_to_matrix
-
     inertia = np.diag([1000.0, 2000.0, 3000.0])
     momentum, energy = [], []
     for k in range(0, len(r["Time"]), 200):
@@ -234,6 +233,31 @@ def test_a_pitch_decay_does_not_depend_on_the_heading(tmp_path):
     assert np.abs(turned["PtfmYaw"] - 30.0).max() < 0.01
     assert np.abs(turned["PtfmPitch"] - straight["PtfmPitch"]).max() < 0.01  # deg, of a 5 deg decay
     assert np.abs(turned["PtfmRoll"] - straight["PtfmRoll"]).max() < 0.01
+
+
+def elastodyn_small_rotation(t1: float, t2: float, t3: float) -> np.ndarray:
+    """ElastoDyn's SmllRotTrans (global to local), written from its closed form (NWTC Library: the
+    small-angle matrix made orthonormal, symmetric in the three angles)."""
+    s = t1 * t1 + t2 * t2 + t3 * t3
+    q = np.sqrt(1.0 + s)
+    d, e = s * q, q - 1.0
+    return np.array(
+        [
+            [(t1 * t1 * q + t2 * t2 + t3 * t3) / d, (t3 * s + t1 * t2 * e) / d, -(t2 * s - t1 * t3 * e) / d],
+            [-(t3 * s - t1 * t2 * e) / d, (t1 * t1 + t2 * t2 * q + t3 * t3) / d, (t1 * s + t2 * t3 * e) / d],
+            [(t2 * s + t1 * t3 * e) / d, -(t1 * s - t2 * t3 * e) / d, (t1 * t1 + t2 * t2 + t3 * t3 * q) / d],
+        ]
+    )
+
+
+def test_small_rotation_angles_are_elastodyns():
+    """The angles the validation compares OpenFAST's platform with invert ElastoDyn's SmllRotTrans, and
+    differ from Z-Y-X Euler angles by half pitch times yaw in roll."""
+    angles = np.random.default_rng(7).uniform(-0.3, 0.3, (20, 3))
+    turns = np.array([elastodyn_small_rotation(*a).T for a in angles])
+    assert np.abs(small_rotation_angles(turns) - angles).max() < 1e-12
+    roll = small_rotation_angles(euler_to_matrix(0.0, 0.06, 0.01))[0]
+    assert roll == pytest.approx(-0.5 * 0.06 * 0.01, rel=0.01)
 
 
 def test_strip_theory_members_left_out_are_named(tmp_path):

@@ -27,7 +27,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 
 import orcawind  # noqa: E402
-from orcawind.bodies import euler_to_matrix  # noqa: E402
+from orcawind.bodies import euler_to_matrix, small_rotation_angles  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -54,17 +54,13 @@ def run(path: Path, *overrides: str) -> dict[str, np.ndarray]:
 
 
 def openfast_angles(channels: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """PtfmRoll, PtfmPitch and PtfmYaw as ElastoDyn defines them, to compare like with like: the angles
-    its small-rotation matrix (SmllRotTrans) takes, n tan(a) for a turn by a about n, where ours are
-    Z-Y-X Euler angles. They differ at second order: by half pitch times yaw in roll (0.016 deg in Case B)."""
+    """PtfmRoll, PtfmPitch and PtfmYaw as ElastoDyn defines them, to compare like with like (orcawind
+    records Z-Y-X Euler angles; they differ at second order, roll by half pitch times yaw: 0.016 deg in
+    Case B)."""
     if "PtfmRoll" not in channels:
         return channels
     angles = np.radians(np.stack([channels["PtfmRoll"], channels["PtfmPitch"], channels["PtfmYaw"]], axis=1))
-    turns = np.array([euler_to_matrix(*row) for row in angles])
-    axis = np.stack(
-        [turns[:, 2, 1] - turns[:, 1, 2], turns[:, 0, 2] - turns[:, 2, 0], turns[:, 1, 0] - turns[:, 0, 1]], 1
-    )
-    small = np.degrees(axis / (np.trace(turns, axis1=1, axis2=2) - 1.0)[:, None])
+    small = np.degrees(small_rotation_angles(np.array([euler_to_matrix(*row) for row in angles])))
     return {**channels, "PtfmRoll": small[:, 0], "PtfmPitch": small[:, 1], "PtfmYaw": small[:, 2]}
 
 
