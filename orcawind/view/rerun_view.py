@@ -291,7 +291,7 @@ def _members(hd: DeckFile) -> rr.Cylinders3D | None:
     if joints < 2 or members == 0:
         return None
     xyz = {int(r[0]): r[1:4] for r in hd.rows_after("NJoints", joints, 4, skip=2)}
-    key = "NPropSetsCyl" if _has(hd, "NPropSetsCyl") else "NPropSets"  # OpenFAST 4 adds rectangular members
+    key = "NPropSetsCyl" if hd.has("NPropSetsCyl") else "NPropSets"  # OpenFAST 4 adds rectangular members
     diameter = {int(r[0]): r[1] for r in hd.rows_after(key, int(hd.number(key)), 2, skip=2)}
     rows = hd.rows_after("NMembers", members, 6, skip=2)
     if key == "NPropSetsCyl":
@@ -308,11 +308,3 @@ def _members(hd: DeckFile) -> rr.Cylinders3D | None:
     q[q[:, 3] < 1e-9] = [1.0, 0.0, 0.0, 0.0]
     q /= np.linalg.norm(q, axis=1, keepdims=True)
     return rr.Cylinders3D(lengths=length, radii=d / 2, centers=(a + b) / 2, quaternions=q, colors=[HULL])
-
-
-def _has(deck: DeckFile, key: str) -> bool:
-    try:
-        deck.find(key)
-    except OrcawindError:
-        return False
-    return True

@@ -129,7 +129,7 @@ class Cummins:
         if not fst_path.is_file():
             raise ctx.error("model", f"no such OpenFAST deck {str(fst_path)!r}")
         hd = DeckFile(DeckFile(fst_path).file("HydroFile"))
-        if (members := self._strip_members(hd)) > 0:
+        if (members := int(hd.number("NMembers")) if hd.has("NMembers") else 0) > 0:
             ctx.note(
                 f"{hd.path}: its {members} strip-theory members (NMembers) are not modelled; give the hull's "
                 "viscous damping as AddBQuad or `extra_damping`"
@@ -334,13 +334,6 @@ class Cummins:
                 raise ctx.error("wamit", f"{sharing[k]!r}, coupled to this one by {root}.1, must be free")
             members[sharing[k]] = k
         return members
-
-    @staticmethod
-    def _strip_members(hd: DeckFile) -> int:
-        try:
-            return int(hd.number("NMembers"))
-        except DeckError:  # a HydroDyn file of potential flow only
-            return 0
 
     @staticmethod
     def _velocity(state: BodyState) -> np.ndarray:
