@@ -5,7 +5,10 @@ the aerodynamic loads are then compared. OpenFAST's blades are flexible (OoPDefl
 8-12 m/s) and its AeroDyn adds tower potential flow, so a rigid BEM rotor agrees to a few percent.
 """
 
+import functools
 import json
+import tempfile
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -34,7 +37,9 @@ def test_fixed_steady_rotor_loads(tmp_path, summary, speed):
         ("RtAeroFxh", "RtFldFxh", 0.03),
         ("RtAeroMxh", "RtFldMxh", 0.03),
         ("RtAeroPwr", "RtFldPwr", 0.03),
-        ("RtVAvgxh", "RtVAvgxh", 0.01),
+        # AeroDyn's rotor average includes the tower's influence on the wind, which slows it by 0.4 %
+        # here: without it RtVAvgxh was that much high
+        ("RtVAvgxh", "RtVAvgxh", 0.002),
     ):
         value = ours[name][last].mean()
         assert abs(value / ref[theirs]["mean"] - 1.0) < tolerance, (name, value, ref[theirs]["mean"])
@@ -48,15 +53,10 @@ def once_per_revolution(azimuth_deg: np.ndarray, signal: np.ndarray) -> complex:
     return complex(c, s)
 
 
-@pytest.mark.parametrize("speed", [8, 12, 18])
-def test_once_per_revolution_flap_moment(tmp_path, summary, speed):
-    """The flexible turbine on the fixed platform in sheared wind: the once-per-revolution part of blade 1's
-    flap moment at the root (RootMyc1), from the shear, the tilted shaft's skewed inflow, the tower's
-    potential flow and gravity, against OpenFAST's fixed_steady runs (t >= 200 s): amplitude within 5 %
-    and phase within 5 deg. DBEMT filters each element's induction over a revolution, so where the
-    skewed-wake correction is applied (to the filtered induction, as AeroDyn) shows here: on the
-    quasi-steady induction, before the filter, the amplitude was 27 % high at 8 m/s and 10 % at 12 m/s."""
-    ref = summary[f"fixed_steady_{speed}"]["stats"]
+@functools.cache
+def flexible_fixed_run(speed: int) -> dict[str, np.ndarray]:
+    """The flexible turbine on the fixed platform at OpenFAST's fixed_steady operating point, 100 s."""
+    ref = json.loads((REFERENCE / "summary.json").read_text())[f"fixed_steady_{speed}"]["stats"]
     case = rotor_case(
         float(speed),
         rpm=ref["RotSpeed"]["mean"],
@@ -66,7 +66,24 @@ def test_once_per_revolution_flap_moment(tmp_path, summary, speed):
         tower_flexible=True,
         blade_flexible=True,
     )
-    ours = run_case(tmp_path, case)
+    with tempfile.TemporaryDirectory() as folder:
+        return dict(run_case(Path(folder), case).channels)
+
+
+def harmonic(azimuth_deg: np.ndarray, signal: np.ndarray, n: int) -> float:
+    """The amplitude of a signal's n-per-revolution part."""
+    return 2.0 * abs(np.mean((signal - signal.mean()) * np.exp(-1j * n * np.radians(azimuth_deg))))
+
+
+@pytest.mark.parametrize("speed", [8, 12, 18])
+def test_once_per_revolution_flap_moment(speed):
+    """The flexible turbine on the fixed platform in sheared wind: the once-per-revolution part of blade 1's
+    flap moment at the root (RootMyc1), from the shear, the tilted shaft's skewed inflow, the tower's
+    potential flow and gravity, against OpenFAST's fixed_steady runs (t >= 200 s): amplitude within 5 %
+    and phase within 5 deg. DBEMT filters each element's induction over a revolution, so where the
+    skewed-wake correction is applied (to the filtered induction, as AeroDyn) shows here: on the
+    quasi-steady induction, before the filter, the amplitude was 27 % high at 8 m/s and 10 % at 12 m/s."""
+    ours = flexible_fixed_run(speed)
     late = ours["Time"] >= 40.0  # the start-up's blade vibration damped out
     mine = once_per_revolution(ours["Azimuth"][late], ours["RootMyc1"][late])
     openfast = reference_series(f"fixed_steady_{speed}")
@@ -79,3 +96,23 @@ def test_once_per_revolution_flap_moment(tmp_path, summary, speed):
     )
     assert ratio == pytest.approx(1.0, abs=0.05)
     assert abs(phase) < 5.0
+
+
+@pytest.mark.parametrize("speed", [8, 12, 18])
+def test_the_rotor_averaged_wind_sees_the_tower(speed):
+    """AeroDyn averages the inflow over the rotor (RtVAvgxh, and from it DBEMT's tau1 and the skew angle)
+    with the tower's potential flow in it: a dip each time a blade passes the tower. Its three-per-
+    revolution part against OpenFAST's fixed_steady runs within 10 % (the blades' deflection sets how
+    close they pass), its mean within 0.2 %. Averaging the undisturbed wind instead gave a 3P part a
+    quarter of OpenFAST's."""
+    ours = flexible_fixed_run(speed)
+    late = ours["Time"] >= 40.0
+    openfast = reference_series(f"fixed_steady_{speed}")
+    window = openfast["Time"] >= 200.0
+    mine, theirs = (
+        harmonic(r["Azimuth"][keep], r["RtVAvgxh"][keep], 3) for r, keep in ((ours, late), (openfast, window))
+    )
+    mean, expected = ours["RtVAvgxh"][late].mean(), openfast["RtVAvgxh"][window].mean()
+    print(f"{speed} m/s: 3P RtVAvgxh {mine:.4f} m/s, OpenFAST {theirs:.4f}; mean {mean:.4f}, OpenFAST {expected:.4f}")
+    assert mine == pytest.approx(theirs, rel=0.10)
+    assert mean == pytest.approx(expected, rel=0.002)

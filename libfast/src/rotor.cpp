@@ -198,9 +198,7 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
                 el.normal = (nd.cos_k * cb - nd.sin_k * sb) * en0 - (nd.sin_k * cb + nd.cos_k * sb) * ez0;
             }
             el.tangential = et;
-            const Vec3 undisturbed = wind.at(el.position, reference_speed, time);
-            v_sum += undisturbed - v_struct;  // rotor averages (RtVAvgxh, skew) of the undisturbed wind
-            Vec3 u = undisturbed;
+            Vec3 u = wind.at(el.position, reference_speed, time);
             if (model_.bem.tower_potential || model_.bem.tower_shadow) {
                 Vec3 offset = el.position - base.position;
                 const double height = offset.dot(tower_axis);
@@ -211,6 +209,7 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
                                         model_.bem.tower_potential, model_.bem.tower_shadow);
             }
             const Vec3 v_rel = u - v_struct;
+            v_sum += v_rel;  // the rotor averages (RtVAvgxh, skew, tau1) see the tower, as AeroDyn's
             el.inflow.vx = v_rel.dot(el.normal);
             el.inflow.vy = -v_rel.dot(et);
             el.inflow.theta = nd.twist + in.pitch[k];
