@@ -226,11 +226,13 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
     const Vec3 skew_dir = skewed ? Vec3(v_plane.normalized()) : Vec3::Zero();
 
     // Dynamic BEM (Oye's two-time-constant filter, as AeroDyn's DBEMT): tau1 from the rotor-averaged
-    // induction and inflow (mode 2) or given (mode 1), tau2 = (0.39 - 0.26 (r/R)^2) tau1, k = 0.6.
+    // induction and inflow over the swept radius (mode 2; as AeroDyn, the inflow at least 0.1 m/s and
+    // tau1 at most 100 s) or given (mode 1), tau2 = (0.39 - 0.26 (r/R)^2) tau1, k = 0.6.
     const int dbemt = model_.bem.dbemt_mode;
     double tau1 = model_.bem.tau1_const;
-    if (dbemt == 2 && std::fabs(v_axial) > 1e-6)
-        tau1 = 1.1 / (1.0 - 1.3 * std::min(mean_induction_, 0.5)) * model_.tip_radius / std::fabs(v_axial);
+    if (dbemt == 2)
+        tau1 = std::min(1.1 / (1.0 - 1.3 * std::min(mean_induction_, 0.5)) * swept_radius_ / std::max(v_axial, 0.1),
+                        100.0);
     const bool filter = dbemt > 0 && dbemt_started_ && h > 0.0 && tau1 > 0.0;
     double induction_sum = 0.0;
 
