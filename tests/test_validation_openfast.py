@@ -45,9 +45,9 @@ def test_fixed_steady_rotor_loads(tmp_path, summary, speed):
         assert abs(value / ref[theirs]["mean"] - 1.0) < tolerance, (name, value, ref[theirs]["mean"])
 
 
-def once_per_revolution(azimuth_deg: np.ndarray, signal: np.ndarray) -> complex:
-    """The azimuth-locked first harmonic of a blade signal, as c + i s of c cos(psi) + s sin(psi)."""
-    psi = np.radians(azimuth_deg)
+def harmonic(azimuth_deg: np.ndarray, signal: np.ndarray, n: int = 1) -> complex:
+    """The azimuth-locked n-per-revolution part of a signal, as c + i s of c cos(n psi) + s sin(n psi)."""
+    psi = n * np.radians(azimuth_deg)
     basis = np.column_stack([np.ones_like(psi), np.cos(psi), np.sin(psi)])
     mean, c, s = np.linalg.lstsq(basis, signal, rcond=None)[0]
     return complex(c, s)
@@ -70,11 +70,6 @@ def flexible_fixed_run(speed: int) -> dict[str, np.ndarray]:
         return dict(run_case(Path(folder), case).channels)
 
 
-def harmonic(azimuth_deg: np.ndarray, signal: np.ndarray, n: int) -> float:
-    """The amplitude of a signal's n-per-revolution part."""
-    return 2.0 * abs(np.mean((signal - signal.mean()) * np.exp(-1j * n * np.radians(azimuth_deg))))
-
-
 @pytest.mark.parametrize("speed", [8, 12, 18])
 def test_once_per_revolution_flap_moment(speed):
     """The flexible turbine on the fixed platform in sheared wind: the once-per-revolution part of blade 1's
@@ -85,10 +80,10 @@ def test_once_per_revolution_flap_moment(speed):
     quasi-steady induction, before the filter, the amplitude was 27 % high at 8 m/s and 10 % at 12 m/s."""
     ours = flexible_fixed_run(speed)
     late = ours["Time"] >= 40.0  # the start-up's blade vibration damped out
-    mine = once_per_revolution(ours["Azimuth"][late], ours["RootMyc1"][late])
+    mine = harmonic(ours["Azimuth"][late], ours["RootMyc1"][late])
     openfast = reference_series(f"fixed_steady_{speed}")
     window = openfast["Time"] >= 200.0
-    theirs = once_per_revolution(openfast["Azimuth"][window], openfast["RootMyc1"][window])
+    theirs = harmonic(openfast["Azimuth"][window], openfast["RootMyc1"][window])
     ratio, phase = abs(mine) / abs(theirs), np.degrees(np.angle(mine / theirs))
     print(
         f"{speed} m/s: 1P RootMyc1 {abs(mine):.0f} kN m, OpenFAST {abs(theirs):.0f} ({100 * (ratio - 1):+.1f} %), "
@@ -110,7 +105,7 @@ def test_the_rotor_averaged_wind_sees_the_tower(speed):
     openfast = reference_series(f"fixed_steady_{speed}")
     window = openfast["Time"] >= 200.0
     mine, theirs = (
-        harmonic(r["Azimuth"][keep], r["RtVAvgxh"][keep], 3) for r, keep in ((ours, late), (openfast, window))
+        abs(harmonic(r["Azimuth"][keep], r["RtVAvgxh"][keep], 3)) for r, keep in ((ours, late), (openfast, window))
     )
     mean, expected = ours["RtVAvgxh"][late].mean(), openfast["RtVAvgxh"][window].mean()
     print(f"{speed} m/s: 3P RtVAvgxh {mine:.4f} m/s, OpenFAST {theirs:.4f}; mean {mean:.4f}, OpenFAST {expected:.4f}")
