@@ -282,6 +282,40 @@ def test_steady12_tower_base_moment():
         assert math.isfinite(ours)
 
 
+@pytest.mark.parametrize("case", ["fixed_steady_12", "steady12"])
+def test_yaw_bearing_loads_against_openfast(case):
+    """The loads of the nacelle and rotor on the yaw bearing (YawBrFxp, YawBrMyp: the thrust and the
+    weights about the tower top, with the RNA's inertia on the moving top), the flexible turbine under
+    ROSCO in steady sheared 12 m/s wind against OpenFAST: on the fixed platform (t >= 200 s) and
+    floating (steady12, t >= 400 s) the means within 1 %, floating their standard deviations within 5 %
+    (measured: fixed +0.5 % and +0.2 %; floating +0.4 %, +0.4 %, std -3.9 %, -1.1 %). On the fixed
+    platform the tower's first fore-aft mode (0.356 Hz) sits near 3P (0.378 Hz) and there the 3P
+    thrust, 13 % low, puts YawBrFxp's std 47 % high (docs/validation.md), so it is not compared."""
+    from conftest import reference_series
+
+    import orcawind
+
+    root = Path(__file__).resolve().parents[1]
+    if case == "steady12":
+        path, start = CASE_B, 400.0
+        sets = ["environment.wind.kind=steady", "environment.wind.speed=12", "environment.wind.shear_exponent=0.14",
+                "environment.waves.kind=still", "simulation.tmax=600"]  # fmt: skip
+    else:
+        path, start = root / "examples" / "iea15_fixed_rosco" / "case.toml", 200.0
+        sets = ["output.channels=['YawBrFxp', 'YawBrMyp']"]
+    ours = orcawind.simulate(orcawind.load_case(path, sets))
+    theirs = reference_series(case)
+    mine, openfast = ours["Time"] >= start, theirs["Time"] >= start
+    for channel in ("YawBrFxp", "YawBrMyp"):
+        a, b = ours[channel][mine], theirs[channel][openfast]
+        mean, std = 100 * (a.mean() / b.mean() - 1), 100 * (a.std() / b.std() - 1)
+        print(f"{case} {channel}: mean {a.mean():.0f}, OpenFAST {b.mean():.0f} ({mean:+.1f} %); "
+              f"std {a.std():.1f}, OpenFAST {b.std():.1f} ({std:+.1f} %)")  # fmt: skip
+        assert a.mean() == pytest.approx(b.mean(), rel=0.01), channel
+        if case == "steady12":
+            assert a.std() == pytest.approx(b.std(), rel=0.05), channel
+
+
 PARKED_FLOATING = """
 [simulation]
 tmax = 60.0

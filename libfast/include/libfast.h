@@ -85,8 +85,8 @@ extern "C" {
 
 /* cffi-begin */
 #define LF_VERSION_MAJOR 0
-#define LF_VERSION_MINOR 9
-#define LF_VERSION_PATCH 1
+#define LF_VERSION_MINOR 10
+#define LF_VERSION_PATCH 0
 
 #define LF_KIN_SIZE 24
 #define LF_LOADS_SIZE 6

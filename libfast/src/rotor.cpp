@@ -11,12 +11,13 @@ const char *const kChannelNames[kChannelCount] = {
     "RtAeroCt",  "RtAeroCq",  "RtTSR",     "RtVAvgxh",  "RtSkew",    "RtArea",    "AeroFxi",   "AeroFyi",
     "AeroFzi",   "AeroMxi",   "AeroMyi",   "AeroMzi",   "BEMIter",   "GenSpeed",  "GenTq",     "GenPwr",    "DBEMTau1",
     "TwrBsFxt",  "TwrBsFyt",  "TwrBsFzt",  "TwrBsMxt",  "TwrBsMyt",  "TwrBsMzt",  "YawBrTDxp", "YawBrTDyp", "TTDspFA",
-    "TTDspSS",   "OoPDefl1",  "IPDefl1",   "TipDxc1",   "TipDyc1",   "RootMxc1",  "RootMyc1"};
+    "TTDspSS",   "OoPDefl1",  "IPDefl1",   "TipDxc1",   "TipDyc1",   "RootMxc1",  "RootMyc1",  "YawBrFxp",
+    "YawBrFyp",  "YawBrFzp",  "YawBrMxp",  "YawBrMyp",  "YawBrMzp"};
 const char *const kChannelUnits[kChannelCount] = {
     "deg", "rpm", "deg", "deg", "deg", "m/s", "m/s", "m/s", "N",   "N",   "N", "N-m", "N-m", "N-m", "W",
     "-",   "-",   "-",   "-",   "m/s", "deg", "m^2", "N",   "N",   "N",   "N-m", "N-m", "N-m", "-",
     "rpm", "kN-m", "kW", "s", "kN", "kN", "kN", "kN-m", "kN-m", "kN-m", "m", "m", "m", "m",
-    "m", "m", "m", "m", "kN-m", "kN-m"};
+    "m", "m", "m", "m", "kN-m", "kN-m", "kN", "kN", "kN", "kN-m", "kN-m", "kN-m"};
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;

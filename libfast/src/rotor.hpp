@@ -69,6 +69,12 @@ enum Channel : int {
     kTipDyc1,
     kRootMxc1,
     kRootMyc1,
+    kYawBrFxp,
+    kYawBrFyp,
+    kYawBrFzp,
+    kYawBrMxp,
+    kYawBrMyp,
+    kYawBrMzp,
     kChannelCount
 };
 

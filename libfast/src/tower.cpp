@@ -55,6 +55,7 @@ Tower::Tower(const TurbineModel &m)
         const Mat3 j = std::max(0.0, transverse) * (Mat3::Identity() - xs * xs.transpose());
         bodies.push_back({mass, apex + e * xs, j});
     }
+    above_bearing_.assign(bodies.begin() + 1, bodies.end());
     double rna_mass = 0.0;
     for (const Body &b : bodies) {
         rna_mass += b.mass;
@@ -393,6 +394,32 @@ void Tower::base_loads(const Kinematics &k, const double *external, double *out)
     for (int i = 0; i < 3; ++i) {
         out[i] = force[i];
         out[3 + i] = moment[i];
+    }
+}
+
+void Tower::top_loads(const Kinematics &k, const Vec3 &force, const Vec3 &moment, double *out) const {
+    const Mat3 rt = k.orientation.transpose();
+    const Vec3 g = rt * (gravity_ - k.acceleration);
+    const Vec3 alpha = rt * k.angular_acceleration, w = rt * k.angular_velocity;
+    const Vec3 top = Vec3(0.0, 0.0, length_) + top_(q_), theta = slope_(q_);
+    const Vec3 spin = w + slope_(qd_), turn = alpha + slope_(qdd_);  // the top's, tower-base frame
+    Vec3 f = rt * force;
+    Vec3 m = rt * moment - top.cross(f);
+    for (const Body &b : above_bearing_) {
+        const Vec3 c = b.cm + theta.cross(b.cm);  // turned with the top
+        const Vec3 r = top + c;
+        const Vec3 relative = top_(qd_) + slope_(qd_).cross(c);
+        const Vec3 acceleration = alpha.cross(r) + w.cross(w.cross(r)) + 2.0 * w.cross(relative) + top_(qdd_) +
+                                  slope_(qdd_).cross(c) + slope_(qd_).cross(slope_(qd_).cross(c));
+        const Vec3 fb = b.mass * (g - acceleration);
+        f += fb;
+        m += c.cross(fb) - b.inertia * turn - spin.cross(b.inertia * spin);
+    }
+    if (rotor_held_) m -= spin_inertia_ * shaft_ * shaft_.dot(turn);  // the rotor turning with the nacelle
+    f -= theta.cross(f), m -= theta.cross(m);
+    for (int i = 0; i < 3; ++i) {
+        out[i] = f[i];
+        out[3 + i] = m[i];
     }
 }
 

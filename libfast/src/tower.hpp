@@ -98,6 +98,11 @@ class Tower {
     // Tower-base loads (TwrBs*t): the external loads (global frame, about the base) plus gravity and
     // inertia of the tower and RNA, rigid and elastic, in the tower-base frame.
     void base_loads(const Kinematics &k, const double *external, double *out) const;
+    // Yaw-bearing loads (YawBr*p, as ElastoDyn's): the loads of the nacelle and rotor on the tower top,
+    // from the external loads on them (force and moment about the base, global) plus their gravity and
+    // inertia as rigid bodies riding on the (deflected) top; force, then moment about the top, in the
+    // top's frame (the tower-base frame turned with the top's slope).
+    void top_loads(const Kinematics &k, const Vec3 &force, const Vec3 &moment, double *out) const;
 
     const Vec4 &q() const { return q_; }
     const Vec4 &qdd() const { return qdd_; }
@@ -136,6 +141,7 @@ class Tower {
     std::array<Vec3, 4> p_, h_;            // mass-weighted displacement (momentum) and its moment about the base
     std::array<Mat3, 4> d_;                // sum of m x (delta r)^T, for the centrifugal forcing
     Mat4 mass_ = Mat4::Zero(), k_elastic_ = Mat4::Zero(), k_geometric_ = Mat4::Zero(), damping_ = Mat4::Zero();
+    std::vector<Body> above_bearing_;       // the RNA's parts on the yaw bearing: nacelle, hub, blades
     Vec3 rna_first_moment_ = Vec3::Zero();  // about the tower top
     Mat3 inertia_cm_sum_ = Mat3::Zero();    // sum of the RNA parts' own inertias
     // The rigid turbine (tower and RNA) about the base: mass, first moment, inertia.

@@ -36,21 +36,22 @@ void Turbine::evaluate(const Kinematics &k, double h) {
     if (model_.spin_reaction) {
         // The nacelle feels -dH/dt of the spin H = spin_momentum * xs: H's rate along the shaft and
         // its turning with the body (gyroscopic); the host's rigid body holds the rest of the rotor.
-        if (!flex) {
-            const Vec3 xs = k.orientation * rotor_.shaft_axis();
-            const Vec3 m = -spin_momentum_rate_ * xs - drivetrain_.spin_momentum() * k.angular_velocity.cross(xs);
-            for (int i = 0; i < 3; ++i) loads_[3 + i] += m[i];
-        } else {  // the nacelle turns with the tower top
-            const Mat3 &r = k.orientation;
+        // On a flexible tower the nacelle turns with the tower top.
+        const Mat3 &r = k.orientation;
+        Mat3 nacelle = r;
+        Vec3 w = k.angular_velocity;
+        if (flex) {
             const Vec3 theta = tower_.top_rotation();
             const double angle = theta.norm();
-            const Mat3 nacelle = angle > 0.0 ? Mat3(r * Eigen::AngleAxisd(angle, theta / angle).toRotationMatrix()) : r;
-            const Vec3 xs = nacelle * rotor_.shaft_axis();
-            const Vec3 w = k.angular_velocity + r * tower_.top_angular_velocity();
-            spin_moment = -spin_momentum_rate_ * xs - drivetrain_.spin_momentum() * w.cross(xs);
-            for (int i = 0; i < 3; ++i) loads_[3 + i] += spin_moment[i];
+            if (angle > 0.0) nacelle = r * Eigen::AngleAxisd(angle, theta / angle).toRotationMatrix();
+            w += r * tower_.top_angular_velocity();
         }
+        const Vec3 xs = nacelle * rotor_.shaft_axis();
+        spin_moment = -spin_momentum_rate_ * xs - drivetrain_.spin_momentum() * w.cross(xs);
+        for (int i = 0; i < 3; ++i) loads_[3 + i] += spin_moment[i];
     }
+    rna_force_ = rotor_.rotor_force() + elastic.force;  // on the nacelle and rotor, about the base
+    rna_moment_ = rotor_.rotor_moment() + elastic.moment + spin_moment;
     if (flex) {  // the loads on the RNA about the deflected top, for the next tower step
         // The blades' elastic loads but for the relative accelerations' part, which the structure's
         // solve couples. About the shaft of a free rotor the nacelle feels only the generator: the
@@ -89,6 +90,9 @@ void Turbine::tower_channels(const Kinematics &k) {
     double base[LF_LOADS_SIZE];
     tower_.base_loads(k, aero_loads_, base);
     for (int i = 0; i < 6; ++i) channels_[kTwrBsFxt + i] = base[i] * 1e-3;
+    double bearing[LF_LOADS_SIZE];
+    tower_.top_loads(k, rna_force_, rna_moment_, bearing);
+    for (int i = 0; i < 6; ++i) channels_[kYawBrFxp + i] = bearing[i] * 1e-3;
     const Vec3 top = tower_.top_displacement();
     channels_[kYawBrTDxp] = channels_[kTTDspFA] = top.x();
     channels_[kYawBrTDyp] = channels_[kTTDspSS] = top.y();
@@ -311,6 +315,7 @@ void Turbine::save(StateWriter &w) const {
     blades_.save(w);
     rotor_.save(w);
     w.put_matrix(tower_forcing_.top_force), w.put_matrix(tower_forcing_.top_moment);
+    w.put_matrix(rna_force_), w.put_matrix(rna_moment_);
     w.put(aero_loads_), w.put(loads_), w.put(mean_loads_), w.put(channels_);
     w.put(controller_dt_), w.put(next_call_), w.put(generator_torque_), w.put(aero_torque_);
     w.put(spin_momentum_rate_);
@@ -342,6 +347,7 @@ int Turbine::restore(StateReader &r, size_t limit, std::string &error) {
     blades_.restore(r);
     rotor_.restore(r);
     r.get_matrix(tower_forcing_.top_force), r.get_matrix(tower_forcing_.top_moment);
+    r.get_matrix(rna_force_), r.get_matrix(rna_moment_);
     r.get(aero_loads_), r.get(loads_), r.get(mean_loads_), r.get(channels_);
     r.get(controller_dt_), r.get(next_call_), r.get(generator_torque_), r.get(aero_torque_);
     r.get(spin_momentum_rate_);

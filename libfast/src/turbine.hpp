@@ -61,7 +61,7 @@ class Turbine {
   private:
     void evaluate(const Kinematics &k, double h);
     void finish_loads(const Kinematics &k);    // loads_ from aero_loads_ and the tower state
-    void tower_channels(const Kinematics &k);  // TwrBs*, YawBrTD*: at the end of a start or step
+    void tower_channels(const Kinematics &k);  // TwrBs*, YawBr*: at the end of a start or step
     void blade_channels();                     // OoPDefl1, IPDefl1, RootM*c1: the same
     void advance(const Kinematics &k, double h, double weight);
     FreeSpin free_spin_(const Kinematics &k);  // the rotor in the structure's solve, if it turns free
@@ -74,6 +74,7 @@ class Turbine {
     Tower tower_;
     Blades blades_;
     Tower::Forcing tower_forcing_;  // of the last rotor evaluation, for the next tower step
+    Vec3 rna_force_ = Vec3::Zero(), rna_moment_ = Vec3::Zero();  // the same on the nacelle and rotor, for YawBr*
     double aero_loads_[LF_LOADS_SIZE] = {0};  // aerodynamic (and spin-reaction) loads, before the tower's
     std::array<PitchActuator, 3> actuators_;
     std::unique_ptr<Controller> controller_;
