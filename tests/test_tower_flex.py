@@ -289,8 +289,9 @@ def test_yaw_bearing_loads_against_openfast(case):
     ROSCO in steady sheared 12 m/s wind against OpenFAST: on the fixed platform (t >= 200 s) and
     floating (steady12, t >= 400 s) the means within 1 %, floating their standard deviations within 5 %
     (measured: fixed +0.5 % and +0.2 %; floating +0.4 %, +0.4 %, std -3.9 %, -1.1 %). On the fixed
-    platform the tower's first fore-aft mode (0.356 Hz) sits near 3P (0.378 Hz) and there the 3P
-    thrust, 13 % low, puts YawBrFxp's std 47 % high (docs/validation.md), so it is not compared."""
+    platform the tower's first fore-aft mode (0.356 Hz) sits near 3P (0.378 Hz), where the 3P thrust
+    and the 3P tilt moment nearly cancel in the mode's forcing; the 3P thrust, 13 % low here, then puts
+    YawBrFxp's std 47 % high, so it is not compared."""
     from conftest import reference_series
 
     import orcawind
