@@ -42,8 +42,11 @@ def test_pitched_platform_equals_rotor_in_rotated_wind(tmp_path):
     for name in ("RtAeroFxh", "RtAeroMxh", "RtVAvgxh", "RtSkew"):
         assert np.allclose(pitched[name], upflow[name], rtol=1e-6), name
     # The shaft skew grows from the 6 deg tilt to 11 deg, and the thrust drops with the normal inflow:
-    # to within 1 % what the level rotor gives in a wind whose rotor-normal component is the same.
-    assert np.allclose(pitched["RtSkew"], 11.0, atol=0.01) and np.allclose(level["RtSkew"], 6.0, atol=0.01)
+    # to within 1 % what the level rotor gives in a wind whose rotor-normal component is the same. The
+    # tower's potential flow, in the rotor average as in AeroDyn's, slows the axial inflow by 0.4 % and
+    # turns it a little at each blade passage: the mean skew within 0.05 deg, its ripple under 0.15 deg.
+    for run, skew in ((pitched, 11.0), (level, 6.0)):
+        assert abs(run["RtSkew"].mean() - skew) < 0.05 and np.ptp(run["RtSkew"]) < 0.15
     normal = np.cos(np.radians(11.0)) / np.cos(np.radians(6.0))
     same_normal = run_case(tmp_path, rotor_case(10.0 * normal, tmax=10.0))
     assert pitched["RtAeroFxh"].mean() < 0.99 * level["RtAeroFxh"].mean()
