@@ -402,15 +402,16 @@ void Tower::top_loads(const Kinematics &k, const Vec3 &force, const Vec3 &moment
     const Vec3 g = rt * (gravity_ - k.acceleration);
     const Vec3 alpha = rt * k.angular_acceleration, w = rt * k.angular_velocity;
     const Vec3 top = Vec3(0.0, 0.0, length_) + top_(q_), theta = slope_(q_);
-    const Vec3 spin = w + slope_(qd_), turn = alpha + slope_(qdd_);  // the top's, tower-base frame
+    const Vec3 top_v = top_(qd_), top_a = top_(qdd_), slope_v = slope_(qd_), slope_a = slope_(qdd_);
+    const Vec3 spin = w + slope_v, turn = alpha + slope_a;  // the top's, tower-base frame
     Vec3 f = rt * force;
     Vec3 m = rt * moment - top.cross(f);
     for (const Body &b : above_bearing_) {
         const Vec3 c = b.cm + theta.cross(b.cm);  // turned with the top
         const Vec3 r = top + c;
-        const Vec3 relative = top_(qd_) + slope_(qd_).cross(c);
-        const Vec3 acceleration = alpha.cross(r) + w.cross(w.cross(r)) + 2.0 * w.cross(relative) + top_(qdd_) +
-                                  slope_(qdd_).cross(c) + slope_(qd_).cross(slope_(qd_).cross(c));
+        const Vec3 relative = top_v + slope_v.cross(c);
+        const Vec3 acceleration = alpha.cross(r) + w.cross(w.cross(r)) + 2.0 * w.cross(relative) + top_a +
+                                  slope_a.cross(c) + slope_v.cross(slope_v.cross(c));
         const Vec3 fb = b.mass * (g - acceleration);
         f += fb;
         m += c.cross(fb) - b.inertia * turn - spin.cross(b.inertia * spin);
