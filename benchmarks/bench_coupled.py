@@ -68,6 +68,7 @@ def main() -> None:
         f"{case.tmax / wall:.0f} x real time, {1e3 * wall / steps:.2f} ms per host step; set-up {setup:.1f} s"
     )
     print(f"peak memory {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB (whole process)")
+    print(f"{sim.integrator.evaluations / steps:.2f} evaluations of the platform's loads per host step (Newton)")
     if profile:
         own = sum(t for _, t in breakdown(profile))
         for name, seconds in breakdown(profile):

@@ -38,7 +38,7 @@ SIMULATION = {
     ),
     "newton_tolerance": Option(
         "number",
-        1e-4,
+        1e-3,
         "generalized-alpha: Newton stops when its correction is below this fraction of the acceleration (2-norm)",
         positive=True,
     ),
@@ -266,7 +266,7 @@ class Case:
     file: str = ""  # the path as the user gave it, for messages
     integrator: str = "generalized-alpha"
     spectral_radius: float = 0.8
-    newton_tolerance: float = 1e-4
+    newton_tolerance: float = 1e-3
     turbine_loads: str = "averaged"
     kinematics: str = "extrapolated"
     gravity: float = 9.81

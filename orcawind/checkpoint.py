@@ -19,7 +19,8 @@ import numpy as np
 
 from .errors import OrcawindError
 
-FORMAT = 2  # 2: the host's and the lumped mooring's states per group of bodies and of lines
+FORMAT = 3  # 3: the turbine loads held over the last step; 2: the host's and the lumped mooring's states per
+# group of bodies and of lines
 FREE_SECTIONS = ("output",)  # what a restart may change: where and what it records
 
 

@@ -216,14 +216,30 @@ class Simulation:
                         c[6 * i : 6 * i + 6, 6 * j : 6 * j + 6] += cb
         return k, c
 
+    def _turbine_loads(self, body: Body) -> np.ndarray:
+        return sum((b.loads().get(body.name, np.zeros(6)) for _, b in self.turbines), np.zeros(6))
+
     def _hold_turbine_loads(self) -> None:
         """The turbines' loads and, balanced with the bodies' inertia, their structures' reactions."""
         for i, body in enumerate(self._free):
-            self._held[i] = sum((b.loads().get(body.name, np.zeros(6)) for _, b in self.turbines), np.zeros(6))
+            self._held[i] = self._turbine_loads(body)
             self.system.reactions[i] = sum(
                 (b.reactions().get(body.name, np.zeros(6)) for _, b in self.turbines if hasattr(b, "reactions")),
                 np.zeros(6),
             )
+
+    def _known_load_change(self, t0: float, t1: float) -> None:
+        """How much the loads change over the step t0 -> t1 whatever the motion: the turbines' held loads,
+        and what the body backends know ahead (the wave excitation). Newton's first iterate starts from it
+        (lh_bind_load_change); called before the new loads are held."""
+        change = self.system.load_change
+        index = {b.name: i for i, b in enumerate(self._free)}
+        for i, body in enumerate(self._free):
+            change[i] = self._turbine_loads(body) - self._held[i]
+        for _, backend in self.body_backends:
+            for name, part in backend.load_change(t0, t1).items() if hasattr(backend, "load_change") else ():
+                if name in index:
+                    change[index[name]] += part
 
     def _sample(self, t: float, states: dict[str, BodyState]) -> tuple[list[str], list[str], list[float]]:
         names, units = ["Time"], ["s"]
@@ -295,6 +311,7 @@ class Simulation:
             for _, backend in self.turbines:
                 backend.advance(t, targets)
         if self.system is not None:
+            self._known_load_change(t_prev, t)
             self._hold_turbine_loads()
             if (n - 1) % self._refresh == 0:  # Newton's matrix need not be current: it converges
                 self._k, self._c = self._linearization()
@@ -392,6 +409,7 @@ class Simulation:
             arrays.update({f"bodies.{k}": v for k, v in self.system.arrays().items()})
             arrays["integrator"] = self.integrator.save(self.system)
             arrays["iteration_stiffness"], arrays["iteration_damping"] = self._k, self._c
+            arrays["held_loads"] = np.array(self._held)
         ckpt.write(Path(path), self.case.data, arrays)
 
     def _state_call(self, backend: Backend, name: str):
@@ -419,6 +437,7 @@ class Simulation:
             self.system.set_arrays({k: content[f"bodies.{k}"] for k in self.system.ARRAYS})
             self.integrator.resume(self.system, self._forces, content["integrator"])
             self._k, self._c = content["iteration_stiffness"], content["iteration_damping"]
+            self._held = list(content["held_loads"])
         n, t = content["loop"]
         self._n, self._t = int(n), float(t)
 

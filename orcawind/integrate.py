@@ -85,6 +85,7 @@ class BodySystem:
         self.velocity, self.angular_velocity, self.angular_acceleration = (np.zeros((n, 3)) for _ in range(3))
         self.forces = np.zeros((n, 6))
         self.reactions = np.zeros((n, 6))  # held over a step, balanced with the inertia (lh_bind_reactions)
+        self.load_change = np.zeros((n, 6))  # over the next step, not from the motion (lh_bind_load_change)
         self.coupling = np.zeros((6 * n, 6 * n)) if coupling is None else np.asarray(coupling, float)
         for group in self.groups:
             dofs = slice(6 * group.start, 6 * group.stop)
@@ -118,6 +119,7 @@ class BodySystem:
         arrays += (self.velocity[rows], self.angular_velocity[rows], self.angular_acceleration[rows], self.forces[rows])
         self.check(handle, lib.lh_bind(handle, *(self._pointer(a) for a in arrays)))
         self.check(handle, lib.lh_bind_reactions(handle, self._pointer(self.reactions[rows])))
+        self.check(handle, lib.lh_bind_load_change(handle, self._pointer(self.load_change[rows])))
         self.check(handle, lib.lh_place(handle))  # the states of (q0, qd0), before any loads
         return handle
 
@@ -214,9 +216,10 @@ class GeneralizedAlpha:
     correction is below `tolerance` times the acceleration (2-norms), the evaluated state then being
     the step's end. Each group of bodies is stepped by itself (its own norm and iteration matrix)."""
 
-    def __init__(self, rho_inf: float = 0.8, tolerance: float = 1e-4, max_iter: int = 20):
+    def __init__(self, rho_inf: float = 0.8, tolerance: float = 1e-3, max_iter: int = 20):
         self.rho_inf, self.tolerance, self.max_iter = rho_inf, tolerance, max_iter
         self.iterations = 0  # the most any group needed in the last step
+        self.evaluations = 0  # of every group's loads, over all steps (the benchmarks report it)
 
     def _set_scheme(self, system: BodySystem) -> None:
         for group in range(len(system.groups)):
@@ -256,7 +259,8 @@ class GeneralizedAlpha:
         for group, callback in enumerate(self._callbacks):
             k, c = system.block(stiffness, group), system.block(damping, group)
             system.call(group, "lh_step", t, h, system._pointer(k), system._pointer(c), callback, system._ffi.NULL)
-            self.iterations = max(self.iterations, system._lib.lh_iterations(system._handles[group]))
+            iterations = system._lib.lh_iterations(system._handles[group])
+            self.iterations, self.evaluations = max(self.iterations, iterations), self.evaluations + iterations
 
 
 class RungeKutta4:

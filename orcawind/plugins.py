@@ -51,6 +51,8 @@ class Backend(Protocol):
     #   coupled_bodies() -> list[list[str]]: the sets of bodies whose loads it computes together; the host
     #     solves bodies that no set joins apart. Without it the backend couples every body of the case.
     #   added_mass() and linearization() may key a block by (body, other body) as well as by body.
+    #   load_change(t0, t1) -> {body: 6 floats}: its loads' change over a step whatever the motion (waves),
+    #     for Newton's first iterate.
 
     # Optional, for checkpoints (docs/checkpoint.md): a backend without them makes Simulation.checkpoint
     # and restore fail with an error naming it.

@@ -438,3 +438,24 @@ def test_full_qtf_of_a_bichromatic_sea(grid):
     assert abs((surge.max() - surge.min()) / 2 / amplitude - 1) < 2e-3
     newman = WaveLoads(sea, None, "newman", read_qtf(HYDRO.with_suffix(".12d"), RHO, G)).table(grid, count)[:, 1]
     assert abs(newman.mean() / mean - 1) < 1e-3  # the same mean drift; Newman's oscillation is an approximation
+
+
+def test_the_load_change_it_announces_is_that_of_its_loads(tmp_path):
+    """`load_change(t0, t1)`, Newton's head start, is what the loads at one state change by from t0 to t1
+    (an irregular sea, the radiation memory running): to rounding, and not nothing."""
+    path = tmp_path / "case.toml"
+    path.write_text(platform_case(waves='kind = "jonswap"\nhs = 4.0\ntp = 9.0\nseed = 3', tmax=60.0))
+    sim = Simulation(load_case(path))
+    try:
+        sim.run(None, until=20.0)
+        (hydro,) = [backend for _, backend in sim.body_backends]
+        states = sim.states(sim.checkpoint_time)
+        for t0 in (20.0, 20.1, 33.3):
+            t1 = t0 + 0.2
+            before, after = (hydro.trial_loads(t, states)["platform"] for t in (t0, t1))
+            change = hydro.load_change(t0, t1)["platform"]
+            scale = np.abs(before).max()
+            np.testing.assert_allclose(change, after - before, rtol=0.0, atol=1e-12 * scale)
+            assert np.abs(change[:3]).max() > 1e4  # N: a 4 m sea's excitation moves over 0.2 s
+    finally:
+        sim.finalize()

@@ -93,7 +93,7 @@ def test_libhost_couples_two_bodies_through_their_cross_added_mass():
     from orcawind.integrate import GeneralizedAlpha
 
     ffi, lib = _host()
-    assert lib.lh_version() == lib.LH_VERSION_MAJOR * 1000 + lib.LH_VERSION_MINOR == 2
+    assert lib.lh_version() == lib.LH_VERSION_MAJOR * 1000 + lib.LH_VERSION_MINOR == 3
     rng = np.random.default_rng(4)
     inertia = [np.diag([3e3, 4e3, 5e3]), np.diag([2e3, 6e3, 7e3])]
     bodies = [FreeBody(f"b{k}", np.zeros(3), MassProperties(m, np.zeros(3), i), np.eye(6) * 50.0)
@@ -112,3 +112,44 @@ def test_libhost_couples_two_bodies_through_their_cross_added_mass():
     np.testing.assert_allclose(system.qdd, expected, rtol=1e-12, atol=1e-12 * np.abs(expected).max())
     with pytest.raises(OrcawindError, match="added mass between"):
         BodySystem(bodies, np.zeros(12), np.zeros(12), groups=[1, 1], coupling=coupling)
+
+
+def test_libhost_starts_newton_from_the_known_load_change():
+    """Loads that depend on time alone (a ramp), the mass matrix constant: told their change over each
+    step (lh_bind_load_change), Newton's first iterate solves the step, so one evaluation does what two
+    do from the last acceleration, to rounding; a wrong change costs an iteration, not accuracy; a
+    non-finite one is refused."""
+    from orcawind.integrate import GeneralizedAlpha
+
+    body = FreeBody("b", np.zeros(3), MassProperties(2e3, np.zeros(3), np.diag([4e3, 5e3, 6e3])), np.eye(6) * 1e2)
+    h, zero = 0.2, np.zeros((6, 6))
+
+    def force(t: float) -> np.ndarray:
+        return np.array([1e3 + 500.0 * t, -300.0 * t, -200.0 * t * t, 0.0, 0.0, 0.0])
+
+    def run(change: float | None) -> tuple[np.ndarray, list[int]]:
+        system, scheme = BodySystem([body], np.zeros(6), np.zeros(6)), GeneralizedAlpha(tolerance=1e-9)
+        scheme.start(system, 0.0, lambda t, group, states: [force(t)])
+        iterations = []
+        for n in range(25):
+            if change is not None:
+                system.load_change[0] = change * (force((n + 1) * h) - force(n * h))
+            scheme.step(system, n * h, h, lambda t, group, states: [force(t)], zero, zero)
+            iterations.append(scheme.iterations)
+        return np.concatenate([system.q, system.qd, system.qdd]), iterations
+
+    last, last_iterations = run(None)
+    known, known_iterations = run(1.0)
+    wrong, wrong_iterations = run(3.0)
+    assert set(last_iterations) == {2} and set(known_iterations) == {1} and set(wrong_iterations) == {2}
+    np.testing.assert_allclose(known, last, rtol=1e-12, atol=1e-12 * np.abs(last).max())
+    np.testing.assert_allclose(wrong, last, rtol=1e-12, atol=1e-12 * np.abs(last).max())
+    system = BodySystem([body], np.zeros(6), np.zeros(6))
+    scheme = GeneralizedAlpha()
+    scheme.start(system, 0.0, lambda t, group, states: [force(t)])
+    system.load_change[0, 2] = np.inf
+    with pytest.raises(OrcawindError, match="non-finite load change"):
+        scheme.step(system, 0.0, h, lambda t, group, states: [force(t)], zero, zero)
+    ffi, lib = _host()
+    assert lib.lh_bind_load_change(system._handles[0], ffi.NULL) != 0
+    assert "lh_bind_load_change" in ffi.string(lib.lh_last_error(system._handles[0])).decode()

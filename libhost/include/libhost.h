@@ -16,9 +16,10 @@
  *
  * Every call returns an lh_status; errors are kept per instance (lh_last_error).
  *
- * Versions: 0.2 (this one) takes the full (6 count)^2 added-mass matrix in lh_create, so that bodies
- * coupled hydrodynamically (multi-body WAMIT data) carry their cross terms, and adds lh_version;
- * 0.1 took 36 values per body.
+ * Versions: 0.3 (this one) adds lh_bind_load_change, Newton's first iterate from the loads' change
+ * known before the step; 0.2 took the full (6 count)^2 added-mass matrix in
+ * lh_create, so that bodies coupled hydrodynamically (multi-body WAMIT data) carry their cross
+ * terms, and added lh_version; 0.1 took 36 values per body.
  */
 #ifndef LIBHOST_H
 #define LIBHOST_H
@@ -29,7 +30,7 @@ extern "C" {
 
 /* cffi-begin */
 #define LH_VERSION_MAJOR 0
-#define LH_VERSION_MINOR 2
+#define LH_VERSION_MINOR 3
 
 /* LH_VERSION_MAJOR * 1000 + LH_VERSION_MINOR of the library itself (to check it matches this header). */
 int lh_version(void);
@@ -62,6 +63,13 @@ int lh_bind(lh_bodies* bodies, double* q, double* qd, double* qdd, double* posit
  * its start) and balanced with the bodies' inertia, so generalized-alpha weights them as the mass
  * terms (alpha_m), not as the loads (alpha_f). */
 int lh_bind_reactions(lh_bodies* bodies, double* reactions);
+
+/* Optional: the loads' change over the next step (6 each, global, about the reference point) as far
+ * as the caller knows it before the step (held turbine loads, wave excitation); read at each step's
+ * start. Newton's first iterate then solves the step's equations with the last loads plus this
+ * change, instead of repeating the last acceleration: a closer start, the converged step the same
+ * within the tolerance. */
+int lh_bind_load_change(lh_bodies* bodies, double* change);
 
 /* Fill the bound position, rotation, velocity and angular velocity from the bound q and qd (after
  * the caller set them: before the first start, or to restart from a new state). */

@@ -66,6 +66,13 @@ LH_EXPORT int lh_bind_reactions(lh_bodies* bodies, double* reactions) {
     });
 }
 
+LH_EXPORT int lh_bind_load_change(lh_bodies* bodies, double* change) {
+    return guarded(bodies, [&](host::Bodies& b) {
+        if (!change) throw std::invalid_argument("lh_bind_load_change: null array");
+        b.bind_load_change(change);
+    });
+}
+
 LH_EXPORT int lh_place(lh_bodies* bodies) {
     return guarded(bodies, [&](host::Bodies& b) { b.place_bound(); });
 }

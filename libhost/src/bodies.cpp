@@ -193,6 +193,13 @@ void Bodies::step(double t, double h, const double* stiffness, const double* dam
     jacobian_ = (1 - am) * mt0_ + (1 - af) * (b * h * h * k + g * h * c);
     lu_.compute(jacobian_);
     a_ = a0_;
+    if (load_change_) {
+        // the root of the step's equations with the loads f0 + change, the mass matrix held
+        const Eigen::Map<const Eigen::VectorXd> change(load_change_, n_);
+        if (!change.allFinite()) throw std::invalid_argument("non-finite load change");
+        work_ = mt0_ * a0_ - r0_ - f0_ - (1 - am) * (r_ - r0_) - (1 - af) * change;
+        a_ -= lu_.solve(work_);
+    }
     iterations_ = 0;
     for (;;) {
         ++iterations_;

@@ -37,6 +37,7 @@ public:
     void bind(double* q, double* qd, double* qdd, double* position, double* rotation, double* velocity,
               double* angular_velocity, double* angular_acceleration, double* forces);
     void bind_reactions(double* reactions) { reactions_ = reactions; }
+    void bind_load_change(double* change) { load_change_ = change; }
     void set_scheme(double rho_inf, double tolerance, int max_iterations);
     void place(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
     void place_bound();
@@ -60,6 +61,7 @@ private:
     double *q_ = nullptr, *qd_ = nullptr, *qdd_ = nullptr, *position_ = nullptr, *rotation_ = nullptr;
     double *velocity_ = nullptr, *angular_velocity_ = nullptr, *angular_acceleration_ = nullptr, *forces_ = nullptr;
     double* reactions_ = nullptr;
+    double* load_change_ = nullptr;
     double am_ = 0, af_ = 0, gamma_ = 0, beta_ = 0, tolerance_ = 1e-4;
     int max_iterations_ = 20, iterations_ = 0;
     bool started_ = false;

@@ -251,6 +251,10 @@ class Cummins:
         self._last_trial = (t, q, u, load)
         return {self.body: load}
 
+    def load_change(self, t0: float, t1: float) -> dict[str, np.ndarray]:
+        """The wave loads' change from t0 to t1: the part of the step's load change the motion does not cause."""
+        return {self.body: self._wave(t1)[1:] - self._wave(t0)[1:]}
+
     def _restoring(self, q: np.ndarray) -> np.ndarray:
         """Buoyancy and hydrostatic restoring, taken in the heading frame and turned back to global."""
         c, s = np.cos(q[5]), np.sin(q[5])
