@@ -219,7 +219,7 @@ def test_malformed_blade_data_is_refused_with_the_line(iea_model, change, expect
         Turbine(text)
 
 
-def test_parked_blade_modes_against_openfast_decay(tmp_path):
+def test_parked_blade_modes_against_openfast_decay():
     """OpenFAST's pitch decay (parked, feathered at 90 deg, still air and water, the platform released
     from 5 deg pitch) rings the blades; feathered, the flap mode moves them in the rotor plane (IPDefl1)
     and the edge mode out of it (OoPDefl1). The same decay here, blades and tower flexible: the largest
@@ -230,27 +230,11 @@ def test_parked_blade_modes_against_openfast_decay(tmp_path):
 
     import orcawind
 
-    text = (ROOT / "examples" / "volturnus_decay" / "case.toml").read_text()
-    text = text.replace("initial = [10.0, 0, 0, 0, 0, 0]", "initial = [0, 0, 0, 0, 5.0, 0]")
-    text = text.replace(
-        "[output]",
-        """[environment.wind]
-speed = 0.0
-reference_height = 150.0
-
-[[turbines]]
-name = "T1"
-body = "platform"
-model = "rosco:IEA-15-240-RWT-UMaineSemi"
-rotor_speed = 0.0
-pitch = 90.0
-
-[output]""",
+    case = orcawind.load_case(
+        ROOT / "examples" / "volturnus_decay" / "parked.toml",
+        ["bodies.platform.initial=[0, 0, 0, 0, 5.0, 0]", 'output.channels=["OoPDefl1", "IPDefl1", "PtfmPitch"]'],
     )
-    text = re.sub(r"channels = \[", 'channels = ["OoPDefl1", "IPDefl1", ', text)
-    path = tmp_path / "decay_pitch.toml"
-    path.write_text(text)
-    ours = orcawind.simulate(orcawind.load_case(path))
+    ours = orcawind.simulate(case)
     theirs = reference_series("decay_pitch")
 
     # IPDefl1's band starts above the floating tower modes' 0.45 Hz, which the blades' coupling to the tower

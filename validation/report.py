@@ -35,18 +35,7 @@ REFERENCE = ROOT.parent / "shared" / "reference" / "openfast"
 CASE_B_DEV = HERE / "openfast_case_b.toml"
 CASE_B = ROOT / "examples" / "iea15_volturnus_case_b" / "case.toml"
 DECAY = ROOT / "examples" / "volturnus_decay" / "case.toml"
-PARKED_TURBINE = """
-[environment.wind]
-speed = 0.0
-reference_height = 150.0
-
-[[turbines]]
-name = "T1"
-body = "platform"
-model = "rosco:IEA-15-240-RWT-UMaineSemi"
-rotor_speed = 0.0
-pitch = 90.0
-"""
+PARKED = ROOT / "examples" / "volturnus_decay" / "parked.toml"  # the turbine parked on it, flexible
 WINDOW = 200.0  # s: the reference's second window starts here
 EARLY = 300.0  # s: the convergence runs' time series are compared up to here
 
@@ -222,35 +211,24 @@ def section_steady_and_decays() -> str:
         "",
         "## Free decays (parked, still water)",
         "",
-        "`examples/volturnus_decay` (the platform with the turbine as one rigid body) and the same with the",
-        "turbine parked on it as OpenFAST ran it: blades feathered at 90°, rotor held, tower and blades",
-        "flexible.",
+        "`examples/volturnus_decay/case.toml` (the platform with the turbine as one rigid body) and",
+        "`parked.toml` (the turbine parked on it as OpenFAST ran it: blades feathered at 90°, rotor held,",
+        "tower and blades flexible).",
         "",
         "| decay | rigid turbine | parked turbine, flexible | OpenFAST | Δ rigid | Δ flexible |",
         "|---|---|---|---|---|---|",
     ]
-    with tempfile.TemporaryDirectory() as folder:
-        parked = parked_decay_case(Path(folder))
-        for dof, channel, initial in (
-            ("surge", "PtfmSurge", "[10.0,0,0,0,0,0]"),
-            ("heave", "PtfmHeave", "[0,0,2.0,0,0,0]"),
-            ("pitch", "PtfmPitch", "[0,0,0,0,5.0,0]"),
-        ):
-            rigid, flexible = (run(case, f"bodies.platform.initial={initial}") for case in (DECAY, parked))
-            theirs = reference_series(f"decay_{dof}")
-            periods = [decay_period(r["Time"], r[channel]) for r in (rigid, flexible, theirs)]
-            cells = [f"{period:.2f} s" for period in periods] + [pct(relative(p, periods[2])) for p in periods[:2]]
-            text.append(f"| {dof} | " + " | ".join(cells) + " |")
+    for dof, channel, initial in (
+        ("surge", "PtfmSurge", "[10.0,0,0,0,0,0]"),
+        ("heave", "PtfmHeave", "[0,0,2.0,0,0,0]"),
+        ("pitch", "PtfmPitch", "[0,0,0,0,5.0,0]"),
+    ):
+        rigid, flexible = (run(case, f"bodies.platform.initial={initial}") for case in (DECAY, PARKED))
+        theirs = reference_series(f"decay_{dof}")
+        periods = [decay_period(r["Time"], r[channel]) for r in (rigid, flexible, theirs)]
+        cells = [f"{period:.2f} s" for period in periods] + [pct(relative(p, periods[2])) for p in periods[:2]]
+        text.append(f"| {dof} | " + " | ".join(cells) + " |")
     return "\n".join(text)
-
-
-def parked_decay_case(folder: Path) -> Path:
-    """The decay example with the deck's turbine parked on the platform (OpenFAST's decays): still air,
-    blades feathered, no controller, so the rotor is held at rest."""
-    text = DECAY.read_text() + PARKED_TURBINE
-    path = folder / "decay_parked.toml"
-    path.write_text(text)
-    return path
 
 
 UNSTEADY = {  # label -> overrides of the deck's DBEMT_Mod 2 and UA_Mod 3
