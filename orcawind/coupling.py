@@ -228,14 +228,14 @@ class Simulation:
                 np.zeros(6),
             )
 
-    def _known_load_change(self, t0: float, t1: float) -> None:
+    def _known_load_change(self, t0: float, t1: float, held_before: list[np.ndarray]) -> None:
         """How much the loads change over the step t0 -> t1 whatever the motion: the turbines' held loads,
         and what the body backends know ahead (the wave excitation). Newton's first iterate starts from it
-        (lh_bind_load_change); called before the new loads are held."""
+        (lh_bind_load_change); called after the new loads are held."""
         change = self.system.load_change
         index = {b.name: i for i, b in enumerate(self._free)}
-        for i, body in enumerate(self._free):
-            change[i] = self._turbine_loads(body) - self._held[i]
+        for i in range(len(self._free)):
+            change[i] = self._held[i] - held_before[i]
         for _, backend in self.body_backends:
             for name, part in backend.load_change(t0, t1).items() if hasattr(backend, "load_change") else ():
                 if name in index:
@@ -311,8 +311,9 @@ class Simulation:
             for _, backend in self.turbines:
                 backend.advance(t, targets)
         if self.system is not None:
-            self._known_load_change(t_prev, t)
+            held_before = list(self._held)
             self._hold_turbine_loads()
+            self._known_load_change(t_prev, t, held_before)
             if (n - 1) % self._refresh == 0:  # Newton's matrix need not be current: it converges
                 self._k, self._c = self._linearization()
             self.integrator.step(self.system, t_prev, t - t_prev, self._forces, self._k, self._c)
