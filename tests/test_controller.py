@@ -48,8 +48,8 @@ def test_rosco_fixed_platform_against_openfast(summary, speed):
 
     At 8 m/s the rigid rotor's power is 2.2 % low: it is as low with OpenFAST's own rotor speed and
     pitch prescribed (test_validation_openfast), so the gap is aerodynamic (OpenFAST's blades bend
-    about 10 m downwind, undoing part of the upwind prebend and cone), not the controller's; the
-    elastic-blade issue must bring it within 2 %. Until then 8 m/s is held to 3 %."""
+    about 10 m downwind, undoing part of the upwind prebend and cone), not the controller's; with the
+    flexible blades it is 1.2 % low (README). So 8 m/s is held to 3 % here."""
     ref = summary[f"fixed_steady_{speed}"]["stats"]
     result = closed_loop(speed, *REFERENCE_START[speed])
     power_tolerance = 0.03 if speed == 8 else 0.02
@@ -81,7 +81,7 @@ def test_rosco_power_curve():
 
 def test_wind_step_8_to_14(tmp_path):
     """An instantaneous step from 8 to 14 m/s at 60 s: the pitch runs at ROSCO's rate limit (2 deg/s) while
-    the rotor overspeeds (about 32 % here, for so abrupt a step), then settles at rated without a limit cycle."""
+    the rotor overspeeds (about 40 % here, for so abrupt a step), then settles at rated without a limit cycle."""
     text = EXAMPLE.read_text().replace(
         "speed = 12.0             # m/s at reference_height",
         'kind = "uniform"\ntimes = [0, 60, 60.02, 400]\nspeeds = [8, 8, 14, 14]',
@@ -92,7 +92,7 @@ def test_wind_step_8_to_14(tmp_path):
     )
     t, rpm, pitch = result["Time"], result["RotSpeed"], result["BldPitch1"]
     after = t > 60
-    assert 1.1 * RATED_RPM < rpm[after].max() < 1.4 * RATED_RPM  # overshoot
+    assert 1.2 * RATED_RPM < rpm[after].max() < 1.5 * RATED_RPM  # overshoot
     settled_by = t[after][np.abs(rpm[after] / RATED_RPM - 1) > 0.01].max()
     assert settled_by < 60 + 60  # within 1 % of rated for good less than a minute after the step
     tail = t > 200

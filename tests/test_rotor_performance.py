@@ -5,6 +5,7 @@ import pytest
 from peers import ccblade_polars, ccblade_rotor
 
 from orcawind.io.data import rosco_deck
+from orcawind.io.turbine_model import Airfoil
 from orcawind.libfast import Turbine
 
 V_TABLE = 10.74  # m/s, the table's wind speed (its header)
@@ -37,11 +38,22 @@ def read_rosco_table():
 
 def ccblade_like(model):
     """libfast configured as ROSCO's toolbox configures CCBlade: steady BEM (no dynamic inflow), no
-    skewed-wake model, straight blade."""
+    skewed-wake model, straight blade; and CCBlade's stations: its first and last nodes moved in to 1 %
+    and 99 % of the span, loads integrated to zero at the hub and the tip (here: nodes of a micrometre's
+    chord, where libfast, as AeroDyn, takes no momentum balance)."""
     model.bem.skew_model = False
     model.bem.curvature = False
     model.bem.dbemt_mode = 0
     model.bem.tower_potential = model.bem.tower_drag = False
+    blade = model.blade.copy()
+    span = blade[:, 0]
+    fraction = (span - span[0]) / (span[-1] - span[0])
+    moved = blade.copy()
+    for row, at in ((0, min(0.01, fraction[:2].mean())), (-1, max(0.99, fraction[-2:].mean()))):
+        moved[row, :6] = [np.interp(at, fraction, blade[:, c]) for c in range(6)]
+    hub, tip = blade[:1].copy(), blade[-1:].copy()
+    hub[0, 5] = tip[0, 5] = 1e-6  # m: no load
+    model.blade = np.vstack([hub, moved, tip])
     return model
 
 
@@ -129,3 +141,34 @@ def test_cp_ct_against_rosco_table(iea_model, ccblade_results):
                 failed += not within(ours, ref, cp_ref, 0.02, 0.01)
     assert compared >= 95  # of 120 entries: the table must stay a meaningful reference
     assert failed == 0
+
+
+def test_pitching_moment_turns_into_shaft_torque_on_a_coned_rotor(iea_model):
+    """Airfoils with no lift or drag and a constant Cm: no induction, so each node sees the relative
+    wind W^2 = (V cos c)^2 + (Omega r cos c)^2 (c the precone; at the tip and hub nodes, held at
+    a = 1 as AeroDyn holds them, (Omega r cos c)^2 alone), and the only load is the pitching moment
+    q c^2 Cm about the span axis, whose share along the shaft is sin c. The shaft torque against that
+    closed form, to rounding; without the pitching moment there is no torque at all."""
+    m = iea_model
+    cm, speed, omega = -0.1, 9.0, 0.7
+    m.airfoils = [Airfoil(np.array([-180.0, 0.0, 180.0]), np.zeros(3), np.zeros(3), np.full(3, cm)) for _ in m.airfoils]
+    m.shaft_tilt_deg = 0.0
+    m.bem.curvature = m.bem.skew_model = m.bem.tower_potential = m.bem.tower_shadow = m.bem.tower_drag = False
+    m.bem.dbemt_mode = m.bem.ua_mode = 0
+    t = Turbine(m.to_text())
+    t.kinematics[2] = m.tower_base_height
+    t.set_wind_steady(speed, m.tower_base_height + m.hub_height, 0.0)
+    t.set_rotor_speed(omega)
+    t.start(0.0)
+    t.set_time_step(0.02)
+    t.step(0.02)
+
+    span, chord = m.blade[:, 0], m.blade[:, 5]
+    weight = 0.5 * (np.diff(span, prepend=span[0]) + np.diff(span, append=span[-1]))
+    c = np.radians(m.precone_deg)
+    radius = (m.hub_radius + span) * np.cos(c)
+    w2 = (omega * radius) ** 2 + np.where(np.arange(len(span)) % (len(span) - 1) == 0, 0.0, (speed * np.cos(c)) ** 2)
+    torque = m.num_blades * np.sum(0.5 * m.air_density * w2 * chord**2 * weight * cm) * np.sin(c)
+    assert torque > 0.0  # a nose-down moment on blades coned upwind drives the rotor
+    assert t.output("RtAeroMxh") == pytest.approx(torque, rel=1e-9)
+    assert abs(t.output("RtAeroFxh")) < 1e-6 * abs(torque) / m.tip_radius

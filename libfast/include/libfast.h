@@ -86,7 +86,7 @@ extern "C" {
 /* cffi-begin */
 #define LF_VERSION_MAJOR 0
 #define LF_VERSION_MINOR 10
-#define LF_VERSION_PATCH 0
+#define LF_VERSION_PATCH 1
 
 #define LF_KIN_SIZE 24
 #define LF_LOADS_SIZE 6

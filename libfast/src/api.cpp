@@ -26,8 +26,8 @@ constexpr double kTimeTolerance = 1e-9;  // s, relative to the step
 // Saved states: magic, format, library version, model fingerprint, payload size, payload, checksum.
 // kStateFormat changes whenever a component's saved layout does.
 constexpr char kStateMagic[8] = {'L', 'F', 'S', 'T', 'A', 'T', 'E', '\0'};
-constexpr std::uint32_t kStateFormat = 5;  // 2: the sections' dynamic stall; 3: the blade modes; 4: the coupled structure;
-                                           // 5: the loads on the yaw bearing
+constexpr std::uint32_t kStateFormat = 6;  // 2: the sections' dynamic stall; 3: the blade modes; 4: the coupled structure;
+                                           // 5: the loads on the yaw bearing; 6: the blades' aerodynamic stiffness
 constexpr size_t kStateHeader = sizeof kStateMagic + 3 * sizeof(std::uint32_t) + 2 * sizeof(std::uint64_t);
 constexpr size_t kStateTrailer = sizeof(std::uint64_t);
 

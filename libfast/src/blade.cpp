@@ -38,11 +38,15 @@ Blades::Blades(const TurbineModel &m)
       gravity_(0.0, 0.0, -m.gravity) {
     node_shape_.assign(m.nodes.size(), Shapes{Vec2::Zero(), Vec2::Zero(), Vec2::Zero()});
     node_slope_ = node_shape_;
+    node_shortening_.assign(m.nodes.size(), Mat3::Zero());
     tip_shape_.fill(Vec2::Zero());
     first_.fill(Vec2::Zero());
     second_.fill(Vec2::Zero());
     for (auto &row : tensor_) row.fill(Mat2::Zero());
-    for (int k = 0; k < kMaxBlades; ++k) q_[k] = qd_[k] = qdd_[k] = aero_force_[k] = aero_root_moment_[k] = Vec3::Zero();
+    for (int k = 0; k < kMaxBlades; ++k) {
+        q_[k] = qd_[k] = qdd_[k] = aero_force_[k] = aero_root_moment_[k] = Vec3::Zero();
+        aero_stiffness_[k].setZero();
+    }
     const auto &st = m.blade_stations;
     const double L = m.tip_radius - m.hub_radius;
     if (st.size() < 2 || !(L > 0.0)) return;
@@ -73,9 +77,22 @@ Blades::Blades(const TurbineModel &m)
         for (int i = 0; i < kModes; ++i) out[i] = (1.0 - f) * table[g][i] + f * table[g + 1][i];
         return out;
     };
+    // The foreshortening per pair of modes from the root to x, A_ij(x) = int_0^x phi_i' . phi_j' dr: a
+    // node's axial force F does the work -F/2 q' A q as the bent blade pulls the node in.
+    std::vector<Mat3> shortening(kGrid + 1, Mat3::Zero());
+    for (int g = 1; g <= kGrid; ++g)
+        for (int i = 0; i < kModes; ++i)
+            for (int j = 0; j < kModes; ++j)
+                shortening[g](i, j) = shortening[g - 1](i, j) + 0.5 * dx * L *
+                                                                    (slope[g - 1][i].dot(slope[g - 1][j]) +
+                                                                     slope[g][i].dot(slope[g][j]));
     for (size_t j = 0; j < m.nodes.size(); ++j) {
-        node_shape_[j] = at(shape, m.nodes[j].span / L);
-        node_slope_[j] = at(slope, m.nodes[j].span / L);
+        const double x = std::min(1.0, std::max(0.0, m.nodes[j].span / L));
+        node_shape_[j] = at(shape, x);
+        node_slope_[j] = at(slope, x);
+        const int g = std::min(kGrid - 1, static_cast<int>(x / dx));
+        const double f = x / dx - g;
+        node_shortening_[j] = (1.0 - f) * shortening[g] + f * shortening[g + 1];
     }
     tip_shape_ = shape[kGrid];
 
@@ -145,14 +162,18 @@ void Blades::set_frame(int blade, const Frame &f) {
     frames_[blade] = f;
     aero_force_[blade].setZero();
     aero_root_moment_[blade].setZero();
+    aero_stiffness_[blade].setZero();
 }
 
-void Blades::add_node_force(int blade, int node, const Vec3 &position, const Vec3 &force) {
+void Blades::add_node_load(int blade, int node, const Vec3 &position, const Vec3 &force, const Vec3 &moment) {
     const Frame &f = frames_[blade];
     const Vec3 local = f.axes.transpose() * force;
     const Vec2 across(local.x(), local.y());
     for (int i = 0; i < kModes; ++i) aero_force_[blade][i] += node_shape_[node][i].dot(across);
-    aero_root_moment_[blade] += (position - f.apex - root_ * f.axes.col(2)).cross(force);
+    // the force along the blade (rootward where the deflection's slope tilts the normal) stiffens or
+    // softens the modes as an axial load does, as in ElastoDyn's partial velocities
+    aero_stiffness_[blade] += local.z() * node_shortening_[node];
+    aero_root_moment_[blade] += (position - f.apex - root_ * f.axes.col(2)).cross(force) + moment;
 }
 
 // Stiffness, damping (structural and gyroscopic) and forcing of one blade in its frame's motion.
@@ -163,7 +184,8 @@ void Blades::operators_(int blade, Mat3 &stiffness, Mat3 &damping, Vec3 &forcing
     const Vec3 g = rt * (gravity_ - f.acceleration);  // apparent gravity
     const Vec2 w_across(w.x(), w.y());
     const double across2 = w_across.squaredNorm(), w2 = w.squaredNorm();
-    stiffness = k_elastic_ + across2 * k_centrifugal_ + g.z() * k_axial_ - w2 * mass_ + alpha.z() * skew_;
+    stiffness = k_elastic_ + across2 * k_centrifugal_ + g.z() * k_axial_ - w2 * mass_ + alpha.z() * skew_ +
+                aero_stiffness_[blade];
     for (int i = 0; i < kModes; ++i)
         for (int j = 0; j < kModes; ++j) stiffness(i, j) += w_across.dot(tensor_[i][j] * w_across);
     damping = damping_ + 2.0 * w.z() * skew_;

@@ -9,7 +9,8 @@
 // the axial tension from the centrifugal and apparent-gravity loads, the spin softening of the
 // deflection across the spin axis, the gyroscopic coupling of the spin about the blade axis, and the
 // forcing of the apparent gravity, the angular acceleration and the centrifugal load of a coned blade.
-// The aerodynamic forces of the rotor's nodes are the generalized forces. The blades' coordinates are
+// The aerodynamic forces of the rotor's nodes are the generalized forces; their component along the
+// blade (the normal force of a bent blade has one) stiffens or softens it as an axial load. The blades' coordinates are
 // integrated with Newmark's average-acceleration rule (implicit, unconditionally stable), with the
 // frame and the aerodynamic forces of the last rotor evaluation, in one system with the tower and the
 // rotor's spin (structure.hpp).
@@ -51,12 +52,13 @@ class Blades {
     };
 
     // The rotor's side, per evaluation: the frame (which clears the blade's aerodynamic sums), then
-    // per aerodynamic node its deflection, deflection rate and slope, and its force.
+    // per aerodynamic node its deflection, deflection rate and slope, and its force and moment (the
+    // pitching moment: in the root moment; the modes take the force).
     void set_frame(int blade, const Frame &f);
     Vec3 displacement(int blade, int node) const { return global_(blade, combine_(q_[blade], node_shape_[node])); }
     Vec3 velocity(int blade, int node) const { return global_(blade, combine_(qd_[blade], node_shape_[node])); }
     Vec3 slope(int blade, int node) const { return global_(blade, combine_(q_[blade], node_slope_[node])); }
-    void add_node_force(int blade, int node, const Vec3 &position, const Vec3 &force);
+    void add_node_load(int blade, int node, const Vec3 &position, const Vec3 &force, const Vec3 &moment);
 
     // At rest (q = q' = 0), the accelerations from the forcing of the evaluation at the start.
     void start();
@@ -104,7 +106,7 @@ class Blades {
     void save(StateWriter &w) const {
         for (int b = 0; b < kMaxBlades; ++b) {
             w.put_matrix(q_[b]), w.put_matrix(qd_[b]), w.put_matrix(qdd_[b]);
-            w.put_matrix(aero_force_[b]), w.put_matrix(aero_root_moment_[b]);
+            w.put_matrix(aero_force_[b]), w.put_matrix(aero_root_moment_[b]), w.put_matrix(aero_stiffness_[b]);
             const Frame &f = frames_[b];
             for (const Vec3 *v : {&f.apex, &f.out_of_plane, &f.in_plane, &f.angular_velocity, &f.angular_acceleration,
                                   &f.acceleration})
@@ -116,7 +118,7 @@ class Blades {
     void restore(StateReader &r) {
         for (int b = 0; b < kMaxBlades; ++b) {
             r.get_matrix(q_[b]), r.get_matrix(qd_[b]), r.get_matrix(qdd_[b]);
-            r.get_matrix(aero_force_[b]), r.get_matrix(aero_root_moment_[b]);
+            r.get_matrix(aero_force_[b]), r.get_matrix(aero_root_moment_[b]), r.get_matrix(aero_stiffness_[b]);
             Frame &f = frames_[b];
             for (Vec3 *v : {&f.apex, &f.out_of_plane, &f.in_plane, &f.angular_velocity, &f.angular_acceleration,
                             &f.acceleration})
@@ -146,6 +148,7 @@ class Blades {
     std::vector<double> element_radius_, element_mass_;
     std::vector<Shapes> element_shape_;
     std::vector<Shapes> node_shape_, node_slope_;  // at the rotor's aerodynamic nodes
+    std::vector<Mat3> node_shortening_;            // A_ij at those nodes: int phi_i' . phi_j' dr from the root
     Shapes tip_shape_{};
     // Modal integrals: mass, the 2x2 mass tensors J_ij = sum m Phi_i Phi_j^T, first moments p_i and
     // d_i (sum m Phi_i, sum m r Phi_i), tension stiffness per unit centrifugal (G) and axial (H) load.
@@ -155,6 +158,7 @@ class Blades {
     Shapes first_{}, second_{};
     std::array<Frame, kMaxBlades> frames_{};
     std::array<Vec3, kMaxBlades> aero_force_{}, aero_root_moment_{};  // generalized; about the root
+    std::array<Mat3, kMaxBlades> aero_stiffness_{};  // of the aerodynamic forces along the blade: sum F_z A
     std::array<Vec3, kMaxBlades> q_{}, qd_{}, qdd_{};
     Vec3 base_acceleration_ = Vec3::Zero(), base_angular_acceleration_ = Vec3::Zero();
 };

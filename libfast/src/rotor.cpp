@@ -77,6 +77,46 @@ void Rotor::apply_dynamic_stall(const DynamicStall &stall, double chord, double 
     s.cm = k.cm;
 }
 
+// An element's momentum balance, its induction filtered by the dynamic wake (Oye) and redistributed by
+// the skewed wake (Pitt/Peters); sets its solution and returns the quasi-steady axial induction.
+double Rotor::balance(Element &el, const Polar &polar, const Wake &wake, double downwind, long &iterations) const {
+    const Induction ind = solve_induction(el.inflow, polar, model_.bem, el.phi_guess, have_guess_, el.slope);
+    el.phi_guess = ind.phi;
+    iterations += ind.evaluations;
+    double a = ind.a, ap = ind.ap;
+    if (wake.dbemt > 0) {
+        const double vx = el.inflow.vx, vy = el.inflow.vy;
+        const double qs[2] = {-a * vx, ap * vy};
+        if (!wake.started) {
+            for (int c = 0; c < 2; ++c) el.w_qs[c] = el.w_int[c] = el.w[c] = qs[c];
+        } else if (wake.filter) {
+            const double x = el.radius / swept_radius_;
+            const double tau2 = (0.39 - 0.26 * x * x) * wake.tau1;
+            const double d1 = std::exp(-wake.h / wake.tau1), d2 = std::exp(-wake.h / tau2);
+            for (int c = 0; c < 2; ++c) {
+                const double input = qs[c] + 0.6 * wake.tau1 * (qs[c] - el.w_qs[c]) / wake.h;  // Wqs + k tau1 dWqs/dt
+                el.w_int[c] = input + (el.w_int[c] - input) * d1;
+                el.w[c] = el.w_int[c] + (el.w[c] - el.w_int[c]) * d2;
+                el.w_qs[c] = qs[c];
+            }
+        }
+        const bool flow = std::fabs(vx) > 1e-6 && std::fabs(vy) > 1e-6;
+        if (flow) a = -el.w[0] / vx, ap = el.w[1] / vy;
+        a = std::clamp(a, -1.0, 1.5), ap = std::clamp(ap, -1.0, 1.0);  // AeroDyn's induction limits
+    }
+    // Pitt/Peters: more induction on the downwind side of the disc, applied (as AeroDyn does) after
+    // the dynamic-wake filter: the skewed wake's pattern is fixed in the disc, and the elements'
+    // filters, turning through it, would wash it out.
+    if (wake.skewed) {
+        const double chi = (0.6 * a + 1.0) * wake.skew;  // beyond 90 deg its tan(chi / 2) stays at 1, as AeroDyn's
+        const double tan_half = std::fabs(chi) > 0.5 * kPi ? std::copysign(1.0, chi) : std::tan(0.5 * chi);
+        a *= 1.0 + model_.bem.skew_factor * el.radius / swept_radius_ * tan_half * downwind;
+    }
+    el.solution = a == ind.a && ap == ind.ap ? element_solution(el.inflow, polar, ind)
+                                             : solution_for_induction(el.inflow, polar, a, ap);
+    return ind.a;
+}
+
 Rotor::Rotor(const TurbineModel &model) : model_(model) {
     polars_.reserve(model.airfoils.size());
     for (const auto &table : model.airfoils) polars_.emplace_back(table);
@@ -90,10 +130,19 @@ Rotor::Rotor(const TurbineModel &model) : model_(model) {
     const double b = model.num_blades;
     const auto &mn = model.nodes;
     const size_t n = mn.size();
+    const bool curved = model.bem.curvature;
+    // As AeroDyn's blade mesh: element lengths and the loss functions' distances along the (prebent,
+    // swept) line of aerodynamic centres, from the hub centre.
+    std::vector<double> along(n, model.hub_radius);
+    for (size_t j = 1; j < n; ++j) {
+        const Vec3 d(mn[j].span - mn[j - 1].span, curved ? mn[j].curve_ac - mn[j - 1].curve_ac : 0.0,
+                     curved ? mn[j].sweep_ac - mn[j - 1].sweep_ac : 0.0);
+        along[j] = along[j - 1] + d.norm();
+    }
+    const double tip = along[n - 1], hub = model.hub_radius;
     nodes_.resize(n);
     for (size_t j = 0; j < n; ++j) {
         Node &nd = nodes_[j];
-        const bool curved = model.bem.curvature;
         nd.radius = model.hub_radius + mn[j].span;
         nd.curve = curved ? mn[j].curve_ac : 0.0;
         nd.sweep = curved ? mn[j].sweep_ac : 0.0;
@@ -101,13 +150,16 @@ Rotor::Rotor(const TurbineModel &model) : model_(model) {
         nd.sin_k = curved ? std::sin(mn[j].curve_ang) : 0.0;
         nd.twist = mn[j].twist;
         nd.chord = mn[j].chord;
-        const double left = j > 0 ? mn[j].span - mn[j - 1].span : 0.0;
-        const double right = j + 1 < n ? mn[j + 1].span - mn[j].span : 0.0;
+        const double left = j > 0 ? along[j] - along[j - 1] : 0.0;
+        const double right = j + 1 < n ? along[j + 1] - along[j] : 0.0;
         nd.weight = 0.5 * (left + right);
-        nd.solidity = b * nd.chord / (2.0 * kPi * nd.radius);
-        const double r = nd.radius, tip = model.tip_radius, hub = model.hub_radius;
-        nd.tip_const = model.bem.tip_loss ? std::max(0.0, b * (tip - r) / (2.0 * r)) : -1.0;
-        nd.hub_const = model.bem.hub_loss && hub > 0.0 ? std::max(0.0, b * (r - hub) / (2.0 * hub)) : -1.0;
+        const double z = along[j];
+        nd.tip_const = model.bem.tip_loss ? std::max(0.0, b * (tip - z) / (2.0 * z)) : -1.0;
+        nd.hub_const = model.bem.hub_loss && hub > 0.0 ? std::max(0.0, b * (z - hub) / (2.0 * hub)) : -1.0;
+        // Where a loss factor is zero (the tip node, a root node at the hub radius) AeroDyn takes no
+        // momentum balance: it holds a = 1, a' = 0 there, and neither the dynamic wake nor the skewed
+        // wake touches them.
+        nd.fixed = nd.tip_const == 0.0 || nd.hub_const == 0.0;
         nd.polar = mn[j].airfoil;
         const double fraction = nd.radius / model.tip_radius;
         const bool in_range = fraction >= model.bem.ua_start_rad && fraction <= model.bem.ua_end_rad;
@@ -120,12 +172,6 @@ Rotor::Rotor(const TurbineModel &model) : model_(model) {
     shaft_axis_ = Vec3(ct, 0.0, st);
     hub_ = Vec3(0.0, 0.0, model.tower_length + model.twr2shft) + model.overhang * shaft_axis_;
 
-    // Swept radius: the largest distance of a node from the shaft axis.
-    const double cc = std::cos(model.precone), sc = std::sin(model.precone);
-    for (const Node &nd : nodes_) {
-        const double radial = nd.radius * cc - nd.curve * sc;
-        swept_radius_ = std::max(swept_radius_, std::fabs(radial));
-    }
 }
 
 void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time, double h, const RotorInputs &in,
@@ -188,6 +234,7 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
             Vec3 arm = nd.radius * ez0 + nd.curve * en0 - nd.sweep * et;
             if (elastic) arm += structure->displacement(k, static_cast<int>(j));
             el.position = hub + arm;
+            el.radius = (arm - arm.dot(xs) * xs).norm();
             Vec3 v_struct =
                 base.velocity + base.angular_velocity.cross(el.position - base.position) + spin.cross(arm);
             if (flex) v_struct += top_velocity + top_spin.cross(el.position - top);
@@ -214,11 +261,13 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
             el.inflow.vx = v_rel.dot(el.normal);
             el.inflow.vy = -v_rel.dot(et);
             el.inflow.theta = nd.twist + in.pitch[k];
-            el.inflow.solidity = nd.solidity;
+            el.inflow.solidity = blades * nd.chord / (2.0 * kPi * el.radius);
             el.inflow.tip_const = nd.tip_const;
             el.inflow.hub_const = nd.hub_const;
         }
     }
+    swept_radius_ = 0.0;
+    for (const Element &el : elements_) swept_radius_ = std::max(swept_radius_, el.radius);
     const Vec3 v_avg = v_sum / static_cast<double>(blades * n);
     const double v_axial = v_avg.dot(xs);
     const Vec3 v_plane = v_avg - v_axial * xs;
@@ -234,7 +283,7 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
     if (dbemt == 2)
         tau1 = std::min(1.1 / (1.0 - 1.3 * std::min(mean_induction_, 0.5)) * swept_radius_ / std::max(v_axial, 0.1),
                         100.0);
-    const bool filter = dbemt > 0 && dbemt_started_ && h > 0.0 && tau1 > 0.0;
+    const Wake wake{dbemt, dbemt_started_, dbemt > 0 && dbemt_started_ && h > 0.0 && tau1 > 0.0, tau1, h, skewed, skew};
     double induction_sum = 0.0;
 
     // Pass 2: BEM per element, loads integrated along the span.
@@ -249,48 +298,22 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
             const Node &nd = nodes_[j];
             Element &el = elements_[k * n + j];
             const Polar &polar = polars_[nd.polar];
-            const Induction ind = solve_induction(el.inflow, polar, model_.bem, el.phi_guess, have_guess_, el.slope);
-            el.phi_guess = ind.phi;
-            iterations += ind.evaluations;
-            double a = ind.a, ap = ind.ap;
-            induction_sum += ind.a;
-            if (dbemt > 0) {
-                const double vx = el.inflow.vx, vy = el.inflow.vy;
-                const double qs[2] = {-a * vx, ap * vy};
-                if (!dbemt_started_) {
-                    for (int c = 0; c < 2; ++c) el.w_qs[c] = el.w_int[c] = el.w[c] = qs[c];
-                } else if (filter) {
-                    const double x = nd.radius / model_.tip_radius;
-                    const double tau2 = (0.39 - 0.26 * x * x) * tau1;
-                    const double d1 = std::exp(-h / tau1), d2 = std::exp(-h / tau2);
-                    for (int c = 0; c < 2; ++c) {
-                        const double input = qs[c] + 0.6 * tau1 * (qs[c] - el.w_qs[c]) / h;  // Wqs + k tau1 dWqs/dt
-                        el.w_int[c] = input + (el.w_int[c] - input) * d1;
-                        el.w[c] = el.w_int[c] + (el.w[c] - el.w_int[c]) * d2;
-                        el.w_qs[c] = qs[c];
-                    }
-                }
-                const bool flow = std::fabs(vx) > 1e-6 && std::fabs(vy) > 1e-6;
-                if (flow) a = -el.w[0] / vx, ap = el.w[1] / vy;
-                a = std::clamp(a, -1.0, 1.5), ap = std::clamp(ap, -1.0, 1.0);  // AeroDyn's induction limits
+            if (nd.fixed) {
+                induction_sum += 1.0;
+                el.solution = solution_for_induction(el.inflow, polar, 1.0, 0.0);
+            } else {
+                induction_sum += balance(el, polar, wake, downwind, iterations);
             }
-            // Pitt/Peters: more induction on the downwind side of the disc, applied (as AeroDyn does) after
-            // the dynamic-wake filter: the skewed wake's pattern is fixed in the disc, and the elements'
-            // filters, turning through it, would wash it out.
-            if (skewed) {
-                const double chi = (0.6 * a + 1.0) * skew;  // beyond 90 deg its tan(chi / 2) stays at 1, as AeroDyn's
-                const double tan_half = std::fabs(chi) > 0.5 * kPi ? std::copysign(1.0, chi) : std::tan(0.5 * chi);
-                a *= 1.0 + model_.bem.skew_factor * nd.radius / model_.tip_radius * tan_half * downwind;
-            }
-            el.solution = a == ind.a && ap == ind.ap ? element_solution(el.inflow, polar, ind)
-                                                     : solution_for_induction(el.inflow, polar, a, ap);
             if (nd.stall >= 0) apply_dynamic_stall(stall_[nd.stall], nd.chord, h, el);
             const ElementSolution &s = el.solution;
             const double q = 0.5 * rho * s.w * s.w * nd.chord * nd.weight;
             const Vec3 f = q * (s.cn * el.normal + s.ct * el.tangential);
+            // the pitching moment, nose up about the element's span axis (normal x chord towards the
+            // trailing edge): the coned and bent blade turns a part of it into shaft torque
+            const Vec3 m = (q * nd.chord * s.cm) * el.tangential.cross(el.normal);
             force += f;
-            moment += (el.position - base.position).cross(f);
-            if (structure) structure->add_node_force(k, static_cast<int>(j), el.position, f);
+            moment += (el.position - base.position).cross(f) + m;
+            if (structure) structure->add_node_load(k, static_cast<int>(j), el.position, f, m);
         }
     }
     // Tower drag (AeroDyn's TwrAero) on the rigid tower, trapezoidal between the tower nodes.

@@ -118,13 +118,15 @@ class Rotor {
     struct Node {  // constant, per blade node
         double radius;      // hub radius + span, along the coned pitch axis
         double curve, sweep, cos_k, sin_k;
-        double twist, chord, weight;  // weight: trapezoidal span length
-        double solidity, tip_const, hub_const;
+        double twist, chord, weight;  // weight: trapezoidal length along the line of aerodynamic centres
+        double tip_const, hub_const;
+        bool fixed;  // no momentum balance: a = 1, a' = 0 (a loss factor of zero, as AeroDyn)
         int polar;
         int stall;  // index into stall_, or -1: static polar (no unsteady constants, or outside UAStart/EndRad)
     };
     struct Element {  // per blade and node, per evaluation
         Vec3 position, normal, tangential;
+        double radius = 0.0;  // from the shaft axis, deflected (AeroDyn's rLocal)
         ElementInflow inflow;
         ElementSolution solution;
         double phi_guess = 0.0;
@@ -134,6 +136,14 @@ class Rotor {
         StallState stall;
     };
 
+    struct Wake {  // per evaluation: the dynamic wake's filter and the skewed wake
+        int dbemt;
+        bool started, filter;  // filter: advance the filters by h
+        double tau1, h;
+        bool skewed;
+        double skew;  // rad
+    };
+    double balance(Element &el, const Polar &polar, const Wake &wake, double downwind, long &iterations) const;
     void apply_dynamic_stall(const DynamicStall &stall, double chord, double h, Element &el) const;
 
     TurbineModel model_;
@@ -142,7 +152,7 @@ class Rotor {
     std::vector<Node> nodes_;
     std::vector<Element> elements_;  // blade-major
     Vec3 shaft_axis_, hub_;          // in the turbine frame
-    double swept_radius_ = 0.0;
+    double swept_radius_ = 0.0;  // the largest element radius of the last evaluation (AeroDyn's R_disk)
     bool have_guess_ = false;
     bool dbemt_started_ = false;
     double mean_induction_ = 0.0;  // rotor average of the last quasi-steady axial induction
