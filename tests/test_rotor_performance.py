@@ -1,4 +1,5 @@
-"""Steady rotor performance against CCBlade (peer code, same inputs) and ROSCO's Cp/Ct table."""
+"""Steady rotor performance against CCBlade (peer code, same inputs) and ROSCO's Cp/Ct table, and the
+pitching moment's shaft torque against its closed form."""
 
 import numpy as np
 import pytest

@@ -10,10 +10,10 @@
 // deflection across the spin axis, the gyroscopic coupling of the spin about the blade axis, and the
 // forcing of the apparent gravity, the angular acceleration and the centrifugal load of a coned blade.
 // The aerodynamic forces of the rotor's nodes are the generalized forces; their component along the
-// blade (the normal force of a bent blade has one) stiffens or softens it as an axial load. The blades' coordinates are
-// integrated with Newmark's average-acceleration rule (implicit, unconditionally stable), with the
-// frame and the aerodynamic forces of the last rotor evaluation, in one system with the tower and the
-// rotor's spin (structure.hpp).
+// blade (the normal force of a bent blade has one) stiffens or softens it as an axial load. The
+// blades' coordinates are integrated with Newmark's average-acceleration rule (implicit,
+// unconditionally stable), with the frame and the aerodynamic forces of the last rotor evaluation, in
+// one system with the tower and the rotor's spin (structure.hpp).
 //
 // Frames: a blade frame has x along the flapwise principal direction at zero structural twist (the
 // coned out-of-plane direction turned by the pitch), y the edgewise one (towards the trailing edge),
