@@ -14,7 +14,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from orcawind import checkpoint
-from orcawind.bodies import BodyState, cross, skew
+from orcawind.bodies import BodyState, skew
 from orcawind.errors import DeckError
 from orcawind.io.moordyn import MoorDynFile
 from orcawind.plugins import BackendContext, BackendSpec, hookimpl
@@ -211,7 +211,9 @@ class Lumped:
         # FAIRTEN at the end on a body (end B when both or neither are), ANCHTEN at the other
         self.fairlead_end = [int(points[ids.index(line.point_a)].kind != COUPLED) for line in md.lines]
         self.dt = case.dt_global
-        self._arms = {pid: self.local[pid].copy() for pid in self.coupled}
+        self._all_rows = tuple(range(len(self.coupled)))
+        self._ride_cache: dict[tuple[int, ...], list] = {}
+        self._arms = np.array([self.local[pid] for pid in self.coupled]).reshape(-1, 3)  # per row, global
         self.weight = sum(line.length * (md.line_types[line.type].mass_per_length) for line in md.lines) * case.gravity
         self._time = 0.0
         self._trials: dict[int, tuple] = {}  # group -> (t, positions, velocities) of its last trial step
@@ -239,31 +241,50 @@ class Lumped:
         """The bodies each group of lines and points rides on (orcawind.topology)."""
         return [sorted(group.bodies) for group in self.system.groups if group.bodies]
 
-    def _kinematics(self, bodies: Mapping[str, BodyState], rows: list[int] | None = None):
+    def _rides(self, rows: tuple[int, ...]) -> list[tuple[str, slice | list[int], slice | list[int], np.ndarray]]:
+        """The rows' coupled points by the body each rides on: (body, their places in `rows`, their rows,
+        their body-frame offsets); cached, as the host asks for the same rows at every trial."""
+        rides = self._ride_cache.get(rows)
+        if rides is None:
+            names = [self.bodies[self.coupled[row]] for row in rows]
+            rides = []
+            for body in dict.fromkeys(names):
+                at = [k for k, name in enumerate(names) if name == body]
+                own = [rows[k] for k in at]
+                local = np.array([self.local[self.coupled[r]] for r in own])
+                rides.append((body, _as_slice(at), _as_slice(own), local))
+            self._ride_cache[rows] = rides
+        return rides
+
+    def _kinematics(self, bodies: Mapping[str, BodyState], rows: tuple[int, ...] | None = None):
         """Positions and velocities of the coupled points (of the rows given, or all) for the bodies' states."""
-        rows = range(len(self.coupled)) if rows is None else rows
-        x, v = np.zeros((len(rows), 3)), np.zeros((len(rows), 3))
-        for k, row in enumerate(rows):
-            pid = self.coupled[row]
-            s = bodies[self.bodies[pid]]
-            arm = self._arms[pid] = s.orientation @ self.local[pid]
-            x[k] = s.position + arm
-            v[k] = s.velocity + cross(s.angular_velocity, arm)
+        rows = self._all_rows if rows is None else rows
+        x, v = np.empty((len(rows), 3)), np.empty((len(rows), 3))
+        for body, at, own, local in self._rides(rows):
+            s = bodies[body]
+            arm = self._arms[own] = local @ s.orientation.T
+            x[at] = s.position + arm
+            v[at] = s.velocity - arm @ skew(s.angular_velocity)  # w x arm, row by row
         return x, v
 
-    def _body_loads(self, bodies: Mapping[str, BodyState], forces: np.ndarray, rows: list[int]) -> dict:
+    def _body_loads(self, bodies: Mapping[str, BodyState], forces: np.ndarray, rows: tuple[int, ...]) -> dict:
         """The loads on the bodies from the forces on the coupled points of the rows given."""
         out = {}
-        for force, row in zip(forces, rows):
-            pid = self.coupled[row]
-            arm = bodies[self.bodies[pid]].orientation @ self.local[pid]
-            load = out.setdefault(self.bodies[pid], np.zeros(6))
-            load[:3] += force
-            load[3:] += cross(arm, force)
+        for body, at, _, local in self._rides(rows):
+            arm, force = (local @ bodies[body].orientation.T).tolist(), forces[at].tolist()
+            load = [0.0] * 6
+            for (a0, a1, a2), (f0, f1, f2) in zip(arm, force):  # Python floats: a few rows, numpy costs more
+                load[0] += f0
+                load[1] += f1
+                load[2] += f2
+                load[3] += a1 * f2 - a2 * f1
+                load[4] += a2 * f0 - a0 * f2
+                load[5] += a0 * f1 - a1 * f0
+            out[body] = np.array(load)
         return out
 
     def _all_loads(self, bodies: Mapping[str, BodyState]) -> dict[str, np.ndarray]:
-        return self._body_loads(bodies, self.system.coupled_forces(), list(range(len(self.coupled))))
+        return self._body_loads(bodies, self.system.coupled_forces(), self._all_rows)
 
     def _statics(self) -> float:
         """Every group's static equilibrium, each to 1e-9 of its own lines' weight (as if it were alone)."""
@@ -311,7 +332,7 @@ class Lumped:
         fairlead moves by G dq = dx - [arm]x dtheta, and its force turns with the arm."""
         k3 = self.system.coupled_stiffness(dynamic=True, h=self.dt)
         forces = self.system.coupled_forces()
-        g = [np.hstack([np.eye(3), -skew(self._arms[pid])]) for pid in self.coupled]
+        g = [np.hstack([np.eye(3), -skew(arm)]) for arm in self._arms]
         out: dict[str, np.ndarray] = {}
         for i, pid in enumerate(self.coupled):
             body = self.bodies[pid]
@@ -322,8 +343,8 @@ class Lumped:
             )
             k6 = out.setdefault(body, np.zeros((6, 6)))
             k6[:3] += row
-            k6[3:] += skew(self._arms[pid]) @ row
-            k6[3:, 3:] -= skew(forces[i]) @ skew(self._arms[pid])
+            k6[3:] += skew(self._arms[i]) @ row
+            k6[3:, 3:] -= skew(forces[i]) @ skew(self._arms[i])
         return {body: (k6, np.zeros((6, 6))) for body, k6 in out.items()}
 
     def static_stiffness(
@@ -357,7 +378,7 @@ class Lumped:
 
     def checkpoint(self) -> bytes:
         loads = {f"load.{body}": value for body, value in self._loads.items()}
-        arms = {f"arm.{pid}": arm for pid, arm in self._arms.items()}
+        arms = {f"arm.{pid}": arm for pid, arm in zip(self.coupled, self._arms)}
         return checkpoint.pack({"system": self.system.save_state(), "time": self._time, **loads, **arms})
 
     def restore(self, data: bytes) -> None:
@@ -365,7 +386,7 @@ class Lumped:
         self.system.restore_state(saved["system"])
         self._time = float(saved["time"])
         self._loads = {k[len("load.") :]: v for k, v in saved.items() if k.startswith("load.")}
-        self._arms = {int(k[len("arm.") :]): v for k, v in saved.items() if k.startswith("arm.")}
+        self._arms = np.array([saved[f"arm.{pid}"] for pid in self.coupled]).reshape(-1, 3)
         self._trials = {}
 
     def loads(self) -> dict[str, np.ndarray]:
@@ -401,6 +422,13 @@ class Lumped:
 
     def finalize(self) -> None:
         pass
+
+
+def _as_slice(indices: list[int]) -> slice | list[int]:
+    """Consecutive indices as a slice: numpy takes a slice for nothing, a list it converts every time."""
+    if indices == list(range(indices[0], indices[0] + len(indices))):
+        return slice(indices[0], indices[0] + len(indices))
+    return indices
 
 
 @hookimpl

@@ -24,7 +24,7 @@ class LineGroup:
     system: LumpedSystem
     points: list[int]  # the whole system's point indices, in order
     lines: list[int]  # the whole system's line indices, in order
-    rows: list[int]  # the rows of its coupled points among the whole system's
+    rows: tuple[int, ...]  # the rows of its coupled points among the whole system's
     bodies: set[str]  # what its coupled points ride on
     weight: float  # N, its lines in air
 
@@ -64,7 +64,7 @@ class LineGroups:
             g = len(self.groups)
             self._point_at.update({p: (g, k) for k, p in enumerate(members)})
             self._line_at.update({i: (g, k) for k, i in enumerate(mine)})
-            rows = [r for r, p in enumerate(self.coupled) if p in index]
+            rows = tuple(r for r, p in enumerate(self.coupled) if p in index)
             weight = sum(lines[i].length * lines[i].mass_per_length for i in mine) * environment.gravity
             riders = {rides[p] for p in members if p in rides}
             self.groups.append(LineGroup(system, members, mine, rows, riders, weight))
@@ -98,7 +98,7 @@ class LineGroups:
     # --- the whole system ------------------------------------------------------------------------
     def set_coupled(self, positions: np.ndarray, velocities: np.ndarray) -> None:
         for group in self.groups:
-            group.system.set_coupled(positions[group.rows], velocities[group.rows])
+            group.system.set_coupled(positions[list(group.rows)], velocities[list(group.rows)])
 
     def statics(self, tolerance: float, max_iterations: int = 500) -> float:
         """Every group's static equilibrium to `tolerance` (N); the largest residual force."""
@@ -115,7 +115,7 @@ class LineGroups:
     def coupled_forces(self) -> np.ndarray:
         forces = np.zeros((len(self.coupled), 3))
         for group in self.groups:
-            forces[group.rows] = group.system.coupled_forces()
+            forces[list(group.rows)] = group.system.coupled_forces()
         return forces
 
     def coupled_stiffness(self, dynamic: bool = False, h: float = 0.0) -> np.ndarray:

@@ -112,8 +112,13 @@ class LumpedSystem:
         self.lines = lines
         self.coupled = [i for i, p in enumerate(points) if p.kind == COUPLED]
         n = len(self.coupled)
-        self._positions, self._velocities = np.zeros((n, 3)), np.zeros((n, 3))
-        self._forces, self._stiffness = np.zeros((n, 3)), np.zeros((3 * n, 3 * n))
+        # the buffers every step passes, with their pointers made once (a cffi cast costs more than the call)
+        self._positions, self._positions_c = self._shared((n, 3))
+        self._velocities, self._velocities_c = self._shared((n, 3))
+        self._forces, self._forces_c = self._shared((n, 3))
+        self._stiffness, self._stiffness_c = self._shared((3 * n, 3 * n))
+        self._end_a, self._end_a_c = self._shared(3)
+        self._end_b, self._end_b_c = self._shared(3)
         self._scratch = {}
 
     def _check(self, status: int, what: str) -> None:
@@ -122,6 +127,10 @@ class LumpedSystem:
 
     def _pointer(self, array: np.ndarray):
         return self._ffi.cast("double*", self._ffi.from_buffer(array))
+
+    def _shared(self, shape) -> tuple[np.ndarray, object]:
+        array = np.zeros(shape)
+        return array, self._pointer(array)
 
     def add_winch(
         self, path: list[int], mode: str, ea: float = 0.0, damping: float = 0.0, length: float = 0.0, value: float = 0.0
@@ -156,7 +165,7 @@ class LumpedSystem:
     def set_coupled(self, positions: np.ndarray, velocities: np.ndarray) -> None:
         self._positions[:] = positions
         self._velocities[:] = velocities
-        status = self._lib.lm_set_coupled(self._handle, self._pointer(self._positions), self._pointer(self._velocities))
+        status = self._lib.lm_set_coupled(self._handle, self._positions_c, self._velocities_c)
         self._check(status, "coupled points")
 
     def statics(self, tolerance: float, max_iterations: int = 500) -> float:
@@ -171,11 +180,11 @@ class LumpedSystem:
         self._check(self._lib.lm_commit(self._handle), "commit")
 
     def coupled_forces(self) -> np.ndarray:
-        self._check(self._lib.lm_coupled_forces(self._handle, self._pointer(self._forces)), "forces")
+        self._check(self._lib.lm_coupled_forces(self._handle, self._forces_c), "forces")
         return self._forces.copy()
 
     def coupled_stiffness(self, dynamic: bool = False, h: float = 0.0) -> np.ndarray:
-        status = self._lib.lm_coupled_stiffness(self._handle, int(dynamic), h, self._pointer(self._stiffness))
+        status = self._lib.lm_coupled_stiffness(self._handle, int(dynamic), h, self._stiffness_c)
         self._check(status, "stiffness")
         return self._stiffness.copy()
 
@@ -195,9 +204,9 @@ class LumpedSystem:
         return out.copy()
 
     def line_end_forces(self, line: int) -> tuple[np.ndarray, np.ndarray]:
-        a, b = self._buffer("end_a", (3,)), self._buffer("end_b", (3,))
-        self._check(self._lib.lm_line_end_forces(self._handle, line, self._pointer(a), self._pointer(b)), "end forces")
-        return a.copy(), b.copy()
+        status = self._lib.lm_line_end_forces(self._handle, line, self._end_a_c, self._end_b_c)
+        self._check(status, "end forces")
+        return self._end_a.copy(), self._end_b.copy()
 
     def point_state(self, point: int) -> tuple[np.ndarray, np.ndarray]:
         x, v = np.zeros(3), np.zeros(3)

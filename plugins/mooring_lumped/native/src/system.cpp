@@ -119,14 +119,16 @@ System::System(const lm_environment& env, const lm_point* points, int point_coun
         }
         lines_.push_back(line);
     }
+    // The lines' inner nodes first, each line's in order, then the free points: the iteration matrix is
+    // then banded but for the free points' last rows, so it factorizes in its own order with little fill.
     unknown_.assign(x_.size(), -1);
-    for (int n = 0; n < node_count(); ++n) {
-        const bool is_point = n < point_count;
-        if (!is_point || points_[n].kind == LM_POINT_FREE) {
-            unknown_[n] = unknown_count();
-            unknown_nodes_.push_back(n);
-        }
-    }
+    const auto add_unknown = [&](int n) {
+        unknown_[n] = unknown_count();
+        unknown_nodes_.push_back(n);
+    };
+    for (int n = point_count; n < node_count(); ++n) add_unknown(n);
+    for (int n = 0; n < point_count; ++n)
+        if (points_[n].kind == LM_POINT_FREE) add_unknown(n);
     v_.assign(x_.size(), Vec3::Zero());
     a_ = v_;
     xt_ = x_, vt_ = v_, at_ = a_;

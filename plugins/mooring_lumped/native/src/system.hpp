@@ -182,7 +182,7 @@ private:
     std::vector<std::array<double*, 9>> diagonal_entries_;  // per unknown
     std::vector<std::array<double*, 9>> upper_entries_, lower_entries_;  // per segment joining two unknowns
     std::vector<std::vector<std::array<double*, 9>>> winch_entries_;     // per winch, per pair of path points
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> solver_;
     Eigen::VectorXd rhs_, delta_;
 };
 
