@@ -179,9 +179,8 @@ def moordyn_tensions(path: str, tmax: float, every: float) -> np.ndarray:
     return np.array(out)
 
 
-def lumped_tensions(tmax: float, h: float, scheme: str = "implicit") -> np.ndarray:
-    from orcawind_mooring_lumped.native import EXPLICIT, IMPLICIT
-
+def umaine_system() -> LumpedSystem:
+    """The deck's three lines as one liblumped system, its fairleads coupled."""
     md = read_moordyn(moordyn_file())
     ids = list(md.points)
     points = [PointSpec(FIXED if p.attachment == "fixed" else COUPLED, p.position) for p in md.points.values()]
@@ -194,7 +193,13 @@ def lumped_tensions(tmax: float, h: float, scheme: str = "implicit") -> np.ndarr
                 t.mass_per_length, t.ea, t.damping, t.cd, t.ca, t.cd_axial, t.ca_axial,
             )
         )  # fmt: skip
-    system = LumpedSystem(Environment(G_MOORDYN, 1025.0, 200.0), points, lines)
+    return LumpedSystem(Environment(G_MOORDYN, 1025.0, 200.0), points, lines)
+
+
+def lumped_tensions(tmax: float, h: float, scheme: str = "implicit") -> np.ndarray:
+    from orcawind_mooring_lumped.native import EXPLICIT, IMPLICIT
+
+    system = umaine_system()
     system.set_scheme(IMPLICIT, 0.8, 1e-6) if scheme == "implicit" else system.set_scheme(EXPLICIT, 1e-3, 1e-6)
     x, v = fairlead_motion(0.0)
     system.set_coupled(x, v)
@@ -205,6 +210,34 @@ def lumped_tensions(tmax: float, h: float, scheme: str = "implicit") -> np.ndarr
         system.step(h, commit=True)
         out.append([np.linalg.norm(system.line_end_forces(i)[1]) for i in range(3)])
     return np.array(out)
+
+
+def test_a_second_trial_of_a_step_starts_from_the_first():
+    """The host's Newton iterates differ by micrometres: the lines' second trial of the same step starts
+    from the first one's accelerations and needs fewer iterations than a trial from the committed state
+    (the same system restored), with the same fairlead forces to within the Newton tolerance's reach
+    (1e-6 m: 1 N of 2 MN)."""
+    from orcawind_mooring_lumped.native import IMPLICIT
+
+    warm, cold = umaine_system(), umaine_system()
+    for system in (warm, cold):
+        system.set_scheme(IMPLICIT, 0.8, 1e-6)
+    warm.set_coupled(*fairlead_motion(0.0))
+    warm.statics(1e-3)
+    h = 0.2
+    for n in range(1, 151):
+        warm.set_coupled(*fairlead_motion(n * h))
+        warm.step(h, commit=True)
+    cold.restore_state(warm.save_state())
+    x, v = fairlead_motion(151 * h)
+    warm.set_coupled(x + 1e-4, v)  # the host's first iterate, 0.1 mm off
+    warm.step(h, commit=False)
+    warm.set_coupled(x, v)
+    warm.step(h, commit=False)
+    cold.set_coupled(x, v)
+    cold.step(h, commit=False)
+    assert warm.iterations < cold.iterations
+    assert np.abs(warm.coupled_forces() - cold.coupled_forces()).max() < 1.0
 
 
 def compare_with_moordyn(tmp_path, tmax: float, scheme: str = "implicit") -> None:

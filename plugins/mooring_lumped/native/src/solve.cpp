@@ -164,11 +164,14 @@ void System::step(double h, bool commit) {
         }
         started_ = true;
     }
+    // Another trial of the same whole step (the host's next Newton iterate) starts from the last one's
+    // accelerations: the coupled points moved little, so Newton here needs an iteration or none.
+    const bool warm = trial_ && step_ == h && pieces_ == 1;
     step_ = h;
     fresh_ = false;
     evaluation_time_ = time_ + h;
     if (scheme_ == LM_IMPLICIT)
-        implicit_step(h);
+        implicit_step(h, warm);
     else
         explicit_step(h);
     if (!finite(xt_) || !finite(vt_)) throw std::runtime_error("the mooring diverged (non-finite node states)");
@@ -190,20 +193,21 @@ void System::commit() {
     pieces_ = min_pieces_;  // the next step tries the fewest pieces first
 }
 
-void System::implicit_step(double h) {
+void System::implicit_step(double h, bool warm) {
     // In `min_pieces_` pieces first (1: whole); where Newton fails (a line going slack inside the step)
     // the step again in twice as many, up to `max_pieces_`, the coupled points on their Hermite path. The
     // host's later trials of the same step start from as many pieces, so that the loads it iterates
     // on stay one smooth function of its trial state.
     for (;; pieces_ *= 2) {
         evaluation_time_ = time_ + h / pieces_;
-        bool converged = implicit_piece(h / pieces_, 1.0 / pieces_, h, x_, v_, a_, inertia_n_, force_n_);
+        bool converged = implicit_piece(h / pieces_, 1.0 / pieces_, h, x_, v_, a_, inertia_n_, force_n_, warm);
+        warm = false;  // a split step starts afresh
         for (int k = 1; converged && k < pieces_; ++k) {
             piece_x_ = xt_, piece_v_ = vt_, piece_a_ = at_, piece_force_ = trial_loads_.force;
             for (int n = 0; n < node_count(); ++n) piece_inertia_[n] = trial_loads_.mass[n] * at_[n];
             evaluation_time_ = time_ + h * (k + 1) / pieces_;
             converged = implicit_piece(h / pieces_, double(k + 1) / pieces_, h, piece_x_, piece_v_, piece_a_,
-                                       piece_inertia_, piece_force_);
+                                       piece_inertia_, piece_force_, false);
         }
         evaluation_time_ = time_ + h;
         if (converged) break;
@@ -220,7 +224,7 @@ void System::implicit_step(double h) {
 
 bool System::implicit_piece(double h, double fraction, double whole, const std::vector<Vec3>& x0,
                             const std::vector<Vec3>& v0, const std::vector<Vec3>& a0,
-                            const std::vector<Vec3>& inertia0, const std::vector<Vec3>& force0) {
+                            const std::vector<Vec3>& inertia0, const std::vector<Vec3>& force0, bool warm) {
     // Newton on the end accelerations a, the Jacobian J refreshed every iteration. With x = x_pred + b h^2 a
     // the residual r is the gradient in x of the step's incremental potential
     //   Phi = (1 - am) b h^2 / 2 a.M a + b h^2 (am M a0 - af F0).a + (1 - af) (E(x) - W),
@@ -239,7 +243,8 @@ bool System::implicit_piece(double h, double fraction, double whole, const std::
     std::vector<Vec3>& a = at_;
     x = x0, v = v0;
     place_coupled(fraction, whole, x, v);
-    for (int u = 0; u < unknown_count(); ++u) a[unknown_nodes_[u]] = a0[unknown_nodes_[u]];
+    if (!warm)  // else a (at_) holds the last trial's
+        for (int u = 0; u < unknown_count(); ++u) a[unknown_nodes_[u]] = a0[unknown_nodes_[u]];
     const auto residual = [&]() {
         for (int u = 0; u < unknown_count(); ++u) {
             const int n = unknown_nodes_[u];

@@ -119,12 +119,12 @@ private:
                    bool taut = false);
     Mat3 winch_block(const Loads& loads, std::size_t winch, std::size_t a, std::size_t b, double damping_weight,
                      double stiffness_weight) const;
-    void implicit_step(double h);
+    void implicit_step(double h, bool warm);
     // One generalized-alpha step of `h` from (x0, v0, a0) with M a0 = inertia0 and F0 = force0, the
     // coupled points at `fraction` of the host step `whole` at its end; false if Newton does not converge.
     bool implicit_piece(double h, double fraction, double whole, const std::vector<Vec3>& x0,
                         const std::vector<Vec3>& v0, const std::vector<Vec3>& a0, const std::vector<Vec3>& inertia0,
-                        const std::vector<Vec3>& force0);
+                        const std::vector<Vec3>& force0, bool warm);
     void explicit_step(double h);
     void accelerations(const std::vector<Vec3>& x, const std::vector<Vec3>& v, std::vector<Vec3>& a, Loads& work);
     void place_coupled(double fraction, double h, std::vector<Vec3>& x, std::vector<Vec3>& v) const;
