@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -72,12 +73,20 @@ def small_rotation_angles(r: np.ndarray) -> np.ndarray:
 
 
 def rotation_vector_matrix(v: np.ndarray) -> np.ndarray:
-    """The rotation by |v| about v (Rodrigues)."""
-    angle = float(np.sqrt(v @ v))
+    """The rotation by |v| about v (Rodrigues), in Python floats: it is taken every host step."""
+    x, y, z = (float(c) for c in v)
+    angle = math.sqrt(x * x + y * y + z * z)
     if angle < 1e-12:
-        return np.eye(3) + skew(v)
-    k = skew(v / angle)
-    return np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k)
+        return np.array([[1.0, -z, y], [z, 1.0, -x], [-y, x, 1.0]])
+    s, c = math.sin(angle), 1.0 - math.cos(angle)
+    x, y, z = x / angle, y / angle, z / angle
+    return np.array(
+        [
+            [1.0 - c * (y * y + z * z), c * x * y - s * z, c * x * z + s * y],
+            [c * x * y + s * z, 1.0 - c * (x * x + z * z), c * y * z - s * x],
+            [c * x * z - s * y, c * y * z + s * x, 1.0 - c * (x * x + y * y)],
+        ]
+    )
 
 
 @dataclass

@@ -92,7 +92,7 @@ double Rotor::balance(Element &el, const Polar &polar, const Wake &wake, double 
         } else if (wake.filter) {
             const double x = el.radius / swept_radius_;
             const double tau2 = (0.39 - 0.26 * x * x) * wake.tau1;
-            const double d1 = std::exp(-wake.h / wake.tau1), d2 = std::exp(-wake.h / tau2);
+            const double d1 = wake.decay1, d2 = std::exp(-wake.h / tau2);
             for (int c = 0; c < 2; ++c) {
                 const double input = qs[c] + 0.6 * wake.tau1 * (qs[c] - el.w_qs[c]) / wake.h;  // Wqs + k tau1 dWqs/dt
                 el.w_int[c] = input + (el.w_int[c] - input) * d1;
@@ -176,7 +176,7 @@ Rotor::Rotor(const TurbineModel &model) : model_(model) {
 
 void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time, double h, const RotorInputs &in,
                      double *loads, double *ch, const Tower *tower, Blades *structure) {
-    const double reference_speed = wind.speed_at(time);
+    const SteadyWind::Instant now = wind.instant(time);
     const Mat3 &rot = base.orientation;
     // On a flexible tower the nacelle turns with the top slope and moves with the top.
     const bool flex = tower != nullptr && tower->active();
@@ -246,7 +246,7 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
                 el.normal = (nd.cos_k * cb - nd.sin_k * sb) * en0 - (nd.sin_k * cb + nd.cos_k * sb) * ez0;
             }
             el.tangential = et;
-            Vec3 u = wind.at(el.position, reference_speed, time);
+            Vec3 u = wind.at(el.position, now);
             if (model_.bem.tower_potential || model_.bem.tower_shadow) {
                 Vec3 offset = el.position - base.position;
                 const double height = offset.dot(tower_axis);
@@ -283,7 +283,8 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
     if (dbemt == 2)
         tau1 = std::min(1.1 / (1.0 - 1.3 * std::min(mean_induction_, 0.5)) * swept_radius_ / std::max(v_axial, 0.1),
                         100.0);
-    const Wake wake{dbemt, dbemt_started_, dbemt > 0 && dbemt_started_ && h > 0.0 && tau1 > 0.0, tau1, h, skewed, skew};
+    const bool filter = dbemt > 0 && dbemt_started_ && h > 0.0 && tau1 > 0.0;
+    const Wake wake{dbemt, dbemt_started_, filter, tau1, h, filter ? std::exp(-h / tau1) : 0.0, skewed, skew};
     double induction_sum = 0.0;
 
     // Pass 2: BEM per element, loads integrated along the span.
@@ -329,7 +330,7 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
                 arm += rot * tower->displacement(tw[i].height);
                 v_node = base.velocity + base.angular_velocity.cross(arm) + rot * tower->velocity(tw[i].height);
             }
-            const Vec3 v = wind.at(base.position + arm, reference_speed, time) - v_node;
+            const Vec3 v = wind.at(base.position + arm, now) - v_node;
             const Vec3 across = v - v.dot(tower_axis) * tower_axis;
             const Vec3 f = 0.5 * rho * tw[i].cd * tw[i].diameter * across.norm() * across * 0.5 * (below + above);
             tower_forces_[i] = f;
@@ -350,7 +351,7 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
     const Vec3 m_hub = moment - (hub - base.position).cross(force);
     const Vec3 zh = std::cos(in.azimuth) * zs - std::sin(in.azimuth) * ys;
     const Vec3 yh = zh.cross(xs);
-    const Vec3 wind_hub = wind.at(hub, reference_speed, time);
+    const Vec3 wind_hub = wind.at(hub, now);
     const double area = kPi * swept_radius_ * swept_radius_;
     const double qa = 0.5 * rho * area * v_axial * v_axial;
     const double power = m_hub.dot(xs) * in.omega;

@@ -140,6 +140,7 @@ class Rotor {
         int dbemt;
         bool started, filter;  // filter: advance the filters by h
         double tau1, h;
+        double decay1;  // exp(-h / tau1), the same for every element
         bool skewed;
         double skew;  // rad
     };

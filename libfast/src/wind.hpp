@@ -20,7 +20,7 @@ struct SteadyWind {
     double upflow = 0.0;     // rad, positive upwards
     std::vector<double> times, speeds;  // when given: speed(t), linear, held outside
 
-    // The reference speed at time t; call once per evaluation.
+    // The reference speed at time t.
     double speed_at(double t) const {
         if (times.empty()) return speed;
         if (t <= times.front()) return speeds.front();
@@ -30,6 +30,15 @@ struct SteadyWind {
         return speeds[i - 1] + f * (speeds[i] - speeds[i - 1]);
     }
 
+    // What an evaluation needs of the wind at one time, taken once rather than at every blade element:
+    // the reference speed and the direction's and upflow's cosines and sines.
+    struct Instant {
+        double time, speed, cos_direction, sin_direction, cos_upflow, sin_upflow;
+    };
+    Instant instant(double t) const {
+        return {t, speed_at(t), std::cos(direction), std::sin(direction), std::cos(upflow), std::sin(upflow)};
+    }
+
     // A full field (TurbSim's boxes, InflowWind's WindType 3), bound by the caller: frozen
     // turbulence on a y-z grid, convected along `direction` at `field_speed`.
     const float *field = nullptr;  // (nt, nz, ny, 3) u, v, w in the wind's frame (x along direction)
@@ -37,22 +46,21 @@ struct SteadyWind {
     double field_dt = 0, y0 = 0, dy = 1, z0 = 0, dz = 1, field_speed = 0, x_start = 0;
     bool periodic = true;
 
-    Vec3 at(const Vec3 &p, double reference_speed, double time) const {
-        if (field) return field_at(p, time);
-        if (reference_speed == 0.0) return Vec3::Zero();
+    Vec3 at(const Vec3 &p, const Instant &now) const {
+        if (field) return field_at(p, now);
+        if (now.speed == 0.0) return Vec3::Zero();
         double factor = 1.0;
         if (shear_exponent != 0.0) factor = p.z() > 0.0 ? std::pow(p.z() / ref_height, shear_exponent) : 0.0;
-        double u = reference_speed * factor;
-        double ch = std::cos(upflow);
-        return Vec3(u * ch * std::cos(direction), u * ch * std::sin(direction), u * std::sin(upflow));
+        const double u = now.speed * factor, horizontal = u * now.cos_upflow;
+        return Vec3(horizontal * now.cos_direction, horizontal * now.sin_direction, u * now.sin_upflow);
     }
 
-    // the field at p and time `now`: the slice of time now - (x - x_start) / U, bilinear across the
+    // the field at p at the instant `now`: the slice of time now - (x - x_start) / U, bilinear across the
     // grid (held at its edges), linear in time (periodic boxes wrap, others hold their ends)
-    Vec3 field_at(const Vec3 &p, double now) const {
-        const double c = std::cos(direction), s = std::sin(direction);
+    Vec3 field_at(const Vec3 &p, const Instant &now) const {
+        const double c = now.cos_direction, s = now.sin_direction;
         const double x = c * p.x() + s * p.y(), y = -s * p.x() + c * p.y();
-        double k = (now - (x - x_start) / field_speed) / field_dt;
+        double k = (now.time - (x - x_start) / field_speed) / field_dt;
         if (periodic) {
             k = std::fmod(k, static_cast<double>(nt));
             if (k < 0) k += nt;

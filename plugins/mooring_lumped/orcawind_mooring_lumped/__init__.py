@@ -9,6 +9,7 @@ fairleads goes to the host's iteration matrix. Connected groups of lines and poi
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 
 import numpy as np
@@ -401,8 +402,8 @@ class Lumped:
         for i, end in enumerate(self.fairlead_end):
             a, b = self.system.line_end_forces(i)
             fair, anchor = (b, a) if end else (a, b)
-            out[f"FAIRTEN{i + 1}"] = float(np.linalg.norm(fair))
-            out[f"ANCHTEN{i + 1}"] = float(np.linalg.norm(anchor))
+            out[f"FAIRTEN{i + 1}"] = math.hypot(*fair.tolist())
+            out[f"ANCHTEN{i + 1}"] = math.hypot(*anchor.tolist())
         for k, winch in enumerate(self.winches):
             tension, unstretched, _ = self.system.winch_state(winch)
             out[f"WINCHTEN{k + 1}"], out[f"WINCHLEN{k + 1}"] = tension, unstretched
