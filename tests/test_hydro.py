@@ -383,6 +383,45 @@ def test_wave_record_from_an_openfast_output():
     assert np.allclose(eta_out[:n], eta_rec[:n], atol=1e-5)
 
 
+def wamit_damping() -> tuple[np.ndarray, np.ndarray]:
+    """omega (rad/s) and B (n, 6, 6) of the deck's .1 file, read here from its text (ULEN 1: B = rho
+    omega Bbar); the zero- and infinite-period rows carry no damping."""
+    rows = [[float(x) for x in line.split()] for line in HYDRO.with_suffix(".1").read_text().splitlines()]
+    rows = [r for r in rows if len(r) == 5 and r[0] > 0.0]
+    omega = np.array(sorted({2 * np.pi / r[0] for r in rows}))
+    b = np.zeros((len(omega), 6, 6))
+    for period, i, j, _, damping in rows:
+        w = 2 * np.pi / period
+        b[np.argmin(np.abs(omega - w)), int(i) - 1, int(j) - 1] = RHO * w * damping
+    return omega, b
+
+
+@pytest.mark.parametrize("step", [0.2, 0.05])
+def test_radiation_memory_returns_the_wamit_damping(step):
+    """The host-step convolution of the radiation memory, driven by a velocity cos(omega t), returns the
+    .1 file's B(omega) (linear between its frequencies) at omega = j pi / RdtnTMax, HydroDyn's kernel
+    frequencies, to 1e-9 of the largest B: nothing at omega = 0, where a steady drift meets no
+    radiation force, and the right B near the surge and pitch frequencies of the moored hull (0.046
+    and 0.22 rad/s), where it is 1e-4 of its peak. A kernel cut at RdtnTMax from a finer cosine
+    transform gave surge 5 kN s/m there, 100 times B, and a platform too damped in surge."""
+    from orcawind_hydro_cummins.radiation import Convolution, markov_parameters, retardation_kernel
+
+    omega, b = wamit_damping()
+    tmax = 60.0  # the deck's RdtnTMax
+    n = int(round(tmax / step))
+    kernel = retardation_kernel(omega, b, step, n)
+    tolerance = 1e-9 * np.abs(b).max()
+    for dof in (0, 2, 4):
+        for j in (0, 1, 4, 6, 20):
+            w = j * np.pi / tmax
+            memory = Convolution(markov_parameters(kernel, step))
+            for k in range(n, 0, -1):  # the velocity at t = -n h .. -h, then the force at t = 0
+                memory.push(np.cos(w * k * step) * np.eye(6)[dof])
+            force = 0.5 * step * kernel[0][:, dof] + memory.past()
+            expected = [np.interp(w, np.r_[0.0, omega], np.r_[0.0, b[:, i, dof]]) for i in range(6)]
+            assert np.abs(force - expected).max() < tolerance, (dof, w, force, expected)
+
+
 def test_state_space_radiation_follows_the_convolution(tmp_path):
     """The state-space realization of the radiation kernel moves the platform as the direct convolution
     does: a combined heave and pitch decay, within 2 % of the initial offsets; its misfit is reported."""

@@ -170,9 +170,7 @@ class Cummins:
         self.h = case.dt_global
         tmax = opts["radiation_tmax"] or hd.number("RdtnTMax")
         kernel = retardation_kernel(
-            radiation.omega,
-            radiation.damping[:, mine][:, :, self.columns],
-            self.h * np.arange(int(np.ceil(tmax / self.h)) + 1),
+            radiation.omega, radiation.damping[:, mine][:, :, self.columns], self.h, int(np.ceil(tmax / self.h))
         )
         self._instant = 0.5 * self.h * kernel[0]  # the current velocity's weight (of every body it couples)
         markov = markov_parameters(kernel, self.h)

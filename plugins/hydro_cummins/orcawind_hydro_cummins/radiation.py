@@ -13,20 +13,26 @@ import numpy as np
 MAX_STATES = 240  # beyond this a realization costs more per step than the direct sum
 
 
-def retardation_kernel(omega: np.ndarray, damping: np.ndarray, tau: np.ndarray) -> np.ndarray:
-    """K(tau) (len(tau), rows, columns) by the cosine transform of B(omega) (n, rows, columns: a body's
-    6 x 6, or its rows of multi-body data), B linear between the WAMIT frequencies and to zero at
-    omega = 0, truncated at the highest frequency."""
+def retardation_kernel(omega: np.ndarray, damping: np.ndarray, h: float, n: int) -> np.ndarray:
+    """K(k h), k = 0..n (n + 1, rows, columns), by the discrete cosine transform of B (n, rows, columns:
+    a body's 6 x 6, or its rows of multi-body data) sampled at omega_j = j pi / (n h), j = 0..n, as
+    HydroDyn does (its dOmega = pi / RdtnTMax): B linear between the WAMIT frequencies, zero at omega = 0
+    and above the highest. On that grid the kernel truncated at T = n h is the transform's exact
+    inverse: the trapezoidal convolution of a velocity oscillating at omega_j returns B(omega_j),
+    down to B(0) = 0. A kernel from a finer frequency grid, cut at T before it has decayed, adds
+    damping where B is nearly zero (the surge and pitch of a moored hull, 100 x B there)."""
     _, rows, columns = damping.shape
-    fine = np.linspace(0.0, omega[-1], 4000)
+    grid = np.pi / (n * h) * np.arange(n + 1)
     b = np.stack(
-        [np.interp(fine, np.r_[0.0, omega], np.r_[0.0, damping[:, i, j]]) for i in range(rows) for j in range(columns)],
+        [np.interp(grid, np.r_[0.0, omega], np.r_[0.0, damping[:, i, j]], right=0.0)
+         for i in range(rows) for j in range(columns)],
         axis=1,
-    )  # (n, rows columns)
-    weights = np.full(len(fine), fine[1] - fine[0])
+    )  # fmt: skip
+    weights = np.full(n + 1, np.pi / (n * h))
     weights[[0, -1]] *= 0.5
-    cosine = np.cos(np.outer(tau, fine)) * weights  # (len(tau), n)
-    return (2 / np.pi * cosine @ b).reshape(len(tau), rows, columns)
+    k = np.arange(n + 1)
+    cosine = np.cos(np.pi / n * np.outer(k, k)) * weights  # cos(omega_j tau_k) = cos(pi j k / n)
+    return (2 / np.pi * cosine @ b).reshape(n + 1, rows, columns)
 
 
 def markov_parameters(kernel: np.ndarray, h: float) -> np.ndarray:
