@@ -171,7 +171,9 @@ def test_steady12_floating():
     """examples/iea15_volturnus_steady12 (floating, steady 12 m/s, still water, 600 s from the deck's initial
     state, tower and blades flexible) against OpenFAST's steady12: the means over t >= 400 s of TwrBsMyt,
     RtAeroFxh and PtfmPitch within 3 %, OoPDefl1 within 5 % (the coupled issue's targets), IPDefl1 within
-    10 %."""
+    10 %; the standard deviations of RtAeroFxh and RtAeroMxh within 3 % (the unsteady-aerodynamics issue's
+    target; measured -2.6 % and -2.9 %: mostly the start-up's surge oscillation still decaying, whose
+    damping the radiation memory's low-frequency part sets, and the once-per-blade-passage ripple)."""
     import orcawind
 
     stats = json.loads((REFERENCE / "summary.json").read_text())["steady12"]["stats"]
@@ -182,6 +184,10 @@ def test_steady12_floating():
         ours, expected = float(np.mean(r[name][late])), stats[name]["mean"]
         print(f"steady12 {name}: libfast {ours:.4g}, OpenFAST {expected:.4g} ({100 * (ours / expected - 1):+.1f} %)")
         assert ours == pytest.approx(expected, rel=tolerance), name
+    for name in ("RtAeroFxh", "RtAeroMxh"):
+        ours, expected = float(np.std(r[name][late])), stats[name]["std"]
+        print(f"steady12 {name} std: {ours:.4g}, OpenFAST {expected:.4g} ({100 * (ours / expected - 1):+.1f} %)")
+        assert ours == pytest.approx(expected, rel=0.03), name
 
 
 def test_dofs_off_bit_identical(iea_model):

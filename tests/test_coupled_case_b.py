@@ -12,19 +12,20 @@ import orcawind
 
 CASE = ROOT / "validation" / "openfast_case_b.toml"  # the reference's wind box and wave record
 
-# channel: (tolerance on the mean, on the standard deviation; relative). The std of the rotor's and the
-# platform's pitch response is 8-13 % low (a rigid rotor and tower: see docs/validation.md); the rest is
-# within a few %, about what a perturbation of the solver's tolerance moves it (up to 3 %).
+# channel: (tolerance on the mean, on the standard deviation; relative). The targets are 3 %;
+# RotSpeed's std sits 4-5 % low, GenPwr's 3 % (docs/validation.md: ROSCO's fine-pitch switch parts
+# neighbouring runs by up to 2 % there), the rest within 2.5 % (measured: docs/validation.md).
 CHECKS = {
-    "RotSpeed": (0.01, 0.17),
-    "GenPwr": (0.02, 0.12),
-    "RtAeroFxh": (0.02, 0.07),
-    "PtfmSurge": (0.02, 0.05),
-    "PtfmHeave": (0.04, 0.07),
-    "PtfmPitch": (0.02, 0.13),
-    "FAIRTEN1": (0.01, 0.05),
-    "FAIRTEN2": (0.02, 0.07),
-    "FAIRTEN3": (0.02, 0.07),
+    "RotSpeed": (0.01, 0.08),
+    "GenPwr": (0.02, 0.05),
+    "RtAeroFxh": (0.02, 0.03),  # the unsteady-aerodynamics issue's target (measured +0.7 %, -1.1 %)
+    "RtAeroMxh": (0.02, 0.03),  # (measured +0.2 %, -2.0 %)
+    "PtfmSurge": (0.02, 0.03),
+    "PtfmHeave": (0.03, 0.03),
+    "PtfmPitch": (0.02, 0.03),
+    "FAIRTEN1": (0.01, 0.03),
+    "FAIRTEN2": (0.02, 0.03),
+    "FAIRTEN3": (0.02, 0.03),
 }
 # The same wind box and wave record: the time series themselves agree (correlation over t >= 200 s).
 CORRELATION = {"RotSpeed": 0.93, "BldPitch1": 0.97, "GenPwr": 0.95, "PtfmSurge": 0.97, "PtfmPitch": 0.95}
