@@ -204,20 +204,22 @@ def test_natural_frequencies(model):
 
 def test_a_prescribed_rotor_on_the_flexible_tower_stays_steady():
     """Held base, 10 m/s, rotor at a prescribed 5.69 rpm (no controller), all four tower modes, 40 s at two
-    sub-steps: the thrust stays within 2 % of the rigid tower's and the top's side-to-side motion within
-    0.2 m. Without the held rotor's spin inertia in the top's roll, SS2 ran away (thrust 7 MN at 0.02 s,
-    -68 MN at 0.005 s)."""
+    sub-steps: the thrust's mean within 0.5 % of the rigid tower's, each output within 4 % of the rigid
+    tower's at the same azimuth (the top's fore-aft motion deepens the dip as a blade passes it: 2.8 %
+    measured), and the top's side-to-side motion within 0.2 m. Without the held rotor's spin inertia in
+    the top's roll, SS2 ran away (thrust 7 MN at 0.02 s, -68 MN at 0.005 s)."""
     import orcawind
 
     case_file = Path(__file__).resolve().parents[1] / "examples" / "iea15_fixed_steady" / "case.toml"
     sets = ["simulation.tmax=40", "environment.wind.speed=10", "turbines.T1.rotor_speed=5.69", "turbines.T1.pitch=0"]
     sets += ['output.channels=["RtAeroFxh", "YawBrTDyp"]', "turbines.T1.blade_flexible=false"]
     rigid_tower = orcawind.load_case(case_file, [*sets, "turbines.T1.tower_flexible=false"])
-    rigid = orcawind.simulate(rigid_tower)["RtAeroFxh"][-50:].mean()
+    rigid = orcawind.simulate(rigid_tower)["RtAeroFxh"][-50:]  # the same azimuths: the blade passages cancel
     for dt in (0.02, 0.005):
         flexible = sets + ["turbines.T1.tower_flexible=true", f"simulation.dt_turbine={dt}"]
         r = orcawind.simulate(orcawind.load_case(case_file, flexible))
-        assert np.abs(r["RtAeroFxh"][-50:] / rigid - 1.0).max() < 0.02, dt
+        assert abs(r["RtAeroFxh"][-50:].mean() / rigid.mean() - 1.0) < 0.005, dt
+        assert np.abs(r["RtAeroFxh"][-50:] / rigid - 1.0).max() < 0.04, dt
         assert np.abs(r["YawBrTDyp"]).max() < 0.2, dt
 
 

@@ -49,23 +49,74 @@ def test_held_section_returns_the_static_polar(section, mode):
             assert abs(d[-1] - s[-1]) < 1e-6 * max(1.0, abs(s[-1])), (deg, d[-1], s[-1])
 
 
-def test_attached_flow_step_follows_the_indicial_response(section):
+@pytest.mark.parametrize("cutoff", [None, 1e4], ids=["deck filter", "no filter"])
+def test_attached_flow_step_follows_the_indicial_response(section, _iea_model, cutoff):
     """A 1 deg step in the attached range: the circulatory lift builds up as the two-exponential
     indicial function of the airfoil's own constants, 1 - A1 exp(-b1 beta^2 s) - A2 exp(-b2 beta^2 s)
-    (s in semi-chords travelled, beta^2 = 1 - M^2), the discrete form of Wagner's function."""
+    (s in semi-chords travelled, beta^2 = 1 - M^2), the discrete form of Wagner's function, applied to
+    the angle of attack after AeroDyn's first-order low-pass at the reduced frequency filtCutOff
+    (f = k U / (pi c)), summed here as the superposition of the filtered angle's increments: with the
+    deck's filter (k = 0.5, 0.05 s here) from 0.3 s after the step, when the impulsive load of the
+    filtered angle's rate has decayed; without it from 0.1 s."""
     turbine, airfoil, chord, u = section
+    if cutoff is not None:
+        model = copy.deepcopy(_iea_model)
+        model.airfoils[airfoil].unsteady["filtCutOff"] = cutoff
+        turbine, u = Turbine(model.to_text()), model.airfoils[airfoil].unsteady
     dt = 0.0005
     t = np.arange(0.0, 1.5, dt)
     alpha = np.where(t < 0.1, np.radians(2.0), np.radians(3.0))
     cl = turbine.section_response(airfoil, 3, chord, dt, alpha, SPEED)[0]
     static = turbine.section_response(airfoil, 0, chord, dt, np.radians([2.0, 3.0]), SPEED)[0]
     beta2 = 1.0 - (SPEED / 335.0) ** 2
-    lag = 1.0 / (2 * np.pi * u["filtCutOff"])  # the angle of attack's first-order low-pass
-    for after in (0.1, 0.2, 0.4, 0.8):  # s after the step; the impulsive load has long decayed
-        s = 2 * SPEED * (after - lag) / chord
-        expected = 1 - u["A1"] * np.exp(-u["b1"] * beta2 * s) - u["A2"] * np.exp(-u["b2"] * beta2 * s)
-        got = (cl[np.searchsorted(t, 0.1 + after)] - static[0]) / (static[1] - static[0])
+    decay = np.exp(-2.0 * np.pi * dt * u["filtCutOff"] * SPEED / (np.pi * chord))
+    filtered = np.empty_like(alpha)
+    filtered[0] = alpha[0]
+    for n in range(1, len(t)):
+        filtered[n] = decay * filtered[n - 1] + (1.0 - decay) * alpha[n]
+    increments = np.diff(filtered, prepend=filtered[0]) / np.radians(1.0)
+
+    def wagner(tau):
+        s = 2 * SPEED * np.maximum(tau, 0.0) / chord
+        return 1 - u["A1"] * np.exp(-u["b1"] * beta2 * s) - u["A2"] * np.exp(-u["b2"] * beta2 * s)
+
+    for after in (0.3, 0.4, 0.6, 0.8) if cutoff is None else (0.1, 0.2, 0.4, 0.8):
+        n = np.searchsorted(t, 0.1 + after)
+        expected = np.sum(increments[: n + 1] * wagner(t[n] - t[: n + 1]))
+        got = (cl[n] - static[0]) / (static[1] - static[0])
         assert abs(got - expected) < 0.005, (after, got, expected)
+
+
+@pytest.mark.parametrize("speed", [30.0, 60.0])
+def test_the_angle_filter_acts_at_a_reduced_frequency(section, _iea_model, speed):
+    """AeroDyn (OpenFAST v3 on) reads filtCutOff as a reduced frequency k_c (default 0.5): the angle of
+    attack's low-pass sits at k_c U / (pi c) Hz. In the attached range (4 +- 0.5 deg) the section is
+    linear, so dividing its lift response with the deck's filter by the one without leaves the filter's
+    own transfer function, (1 - d) / (1 - d exp(-i w dt)) with d = exp(-2 k_c U dt / c): at reduced
+    frequencies 0.02-0.2 and either relative speed, within 0.2 deg and 0.2 %. (Read as Hz, the
+    default 20 Hz filter was ten times faster at 60 m/s and its lag twice as large at 30 m/s as at 60.)"""
+    _, airfoil, chord, u = section
+    model = copy.deepcopy(_iea_model)
+    model.airfoils[airfoil].unsteady["filtCutOff"] = 1e4
+    unfiltered = Turbine(model.to_text())
+    filtered = section[0]
+    for k in (0.02, 0.05, 0.2):
+        w = 2.0 * k * speed / chord
+        dt = 2 * np.pi / w / 2000
+        t = np.arange(0.0, 6 * 2 * np.pi / w, dt)
+        alpha = np.radians(4.0 + 0.5 * np.sin(w * t))
+        late = t >= 3 * 2 * np.pi / w
+        parts = []
+        for turbine in (filtered, unfiltered):
+            cl = turbine.section_response(airfoil, 3, chord, dt, alpha, speed)[0]
+            basis = np.column_stack([np.ones(late.sum()), np.sin(w * t[late]), np.cos(w * t[late])])
+            _, a, b = np.linalg.lstsq(basis, cl[late], rcond=None)[0]
+            parts.append(complex(a, b))  # a sin + b cos = Im((a + i b) exp(i w t))
+        d = np.exp(-2.0 * u["filtCutOff"] * speed * dt / chord)
+        expected = (1 - d) / (1 - d * np.exp(-1j * w * dt))
+        ratio = parts[0] / parts[1]
+        assert abs(abs(ratio) / abs(expected) - 1) < 0.002, (k, abs(ratio), abs(expected))
+        assert abs(np.degrees(np.angle(ratio / expected))) < 0.2, (k, np.degrees(np.angle(ratio)))
 
 
 def test_beddoes_leishman_loop_through_stall(section):

@@ -94,6 +94,27 @@ def test_once_per_revolution_flap_moment(speed):
 
 
 @pytest.mark.parametrize("speed", [8, 12, 18])
+def test_the_thrust_dips_as_each_blade_passes_the_tower(speed):
+    """The flexible turbine on the fixed platform: the three-per-revolution part of the rotor thrust,
+    mostly the dip as each blade passes in front of the tower, against OpenFAST's fixed_steady runs
+    (t >= 200 s): amplitude within 10 % and phase within 8 deg (of the 3P cycle). Measured: 0.97, 0.95 and
+    0.93 of OpenFAST's, -4, +2 and +5 deg. With the dynamic-stall filter of the angle of attack at 20 Hz
+    (filtCutOff read as the airfoil files' comment says, not as AeroDyn v3+ reads it) the part was 0.86
+    at 12 m/s and the dip came 7 deg of azimuth early."""
+    ours = flexible_fixed_run(speed)
+    late = ours["Time"] >= 40.0
+    openfast = reference_series(f"fixed_steady_{speed}")
+    window = openfast["Time"] >= 200.0
+    mine = harmonic(ours["Azimuth"][late], ours["RtAeroFxh"][late], 3)
+    theirs = harmonic(openfast["Azimuth"][window], openfast["RtFldFxh"][window], 3)
+    ratio, phase = abs(mine) / abs(theirs), np.degrees(np.angle(mine / theirs))
+    print(f"{speed} m/s: 3P RtAeroFxh {abs(mine):.0f} N, OpenFAST {abs(theirs):.0f} ({100 * (ratio - 1):+.1f} %), "
+          f"phase {phase:+.1f} deg")  # fmt: skip
+    assert ratio == pytest.approx(1.0, abs=0.10)
+    assert abs(phase) < 8.0
+
+
+@pytest.mark.parametrize("speed", [8, 12, 18])
 def test_the_rotor_averaged_wind_sees_the_tower(speed):
     """AeroDyn averages the inflow over the rotor (RtVAvgxh, and from it DBEMT's tau1 and the skew angle)
     with the tower's potential flow in it: a dip each time a blade passes the tower. Its three-per-

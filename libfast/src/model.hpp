@@ -28,7 +28,7 @@ struct UnsteadyConstants {
     double b1 = 0.14, b2 = 0.53, b5 = 5, a1 = 0.3, a2 = 0.7, a5 = 1;
     double cn1 = 1.9, cn2 = -1.0, st_sh = 0.19, cd0 = 0, cm0 = 0, x_cp_bar = 0.2;
     double cutout = 45.0 * 3.14159265358979323846 / 180.0;  // |alpha| above which the static polar holds
-    double filter_cutoff = 20.0;                             // Hz, low-pass on the angle of attack
+    double filter_cutoff = 0.5;  // reduced frequency k of the low-pass on the angle of attack (at k U / (pi c) Hz)
 };
 
 struct AirfoilTable {

@@ -114,8 +114,9 @@ Coefficients DynamicStall::step(StallState &s, int mode, double alpha, double sp
 Coefficients DynamicStall::beddoes_leishman(StallState &s, double alpha_in, double speed, double chord, double h,
                                             double speed_of_sound) const {
     const UnsteadyConstants &u = u_;
-    // The angle of attack through a first-order low-pass at filter_cutoff (AeroDyn's filtCutOff).
-    const double lp = decay(2.0 * kPi * u.filter_cutoff * h);
+    // The angle of attack through a first-order low-pass at the reduced frequency filter_cutoff (AeroDyn's
+    // filtCutOff, v3 on): at f = k U / (pi c) Hz, so exp(-2 pi f h) = exp(-2 k U h / c).
+    const double lp = decay(2.0 * u.filter_cutoff * speed * h / chord);
     const double alpha = lp * s.alpha + (1.0 - lp) * alpha_in;
     const double inv_h = 1.0 / h, inv_speed = 1.0 / speed, inv_chord = 1.0 / chord;  // the divisions, once
     const double mach = std::min(speed / speed_of_sound, 0.9), beta2 = 1.0 - mach * mach;

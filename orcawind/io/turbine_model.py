@@ -43,7 +43,7 @@ UNSTEADY_KEYS = {
     "alpha0": None, "alpha1": None, "alpha2": None, "eta_e": 1.0, "C_nalpha": None,
     "T_f0": 3.0, "T_V0": 6.0, "T_p": 1.7, "T_VL": 11.0, "b1": 0.14, "b2": 0.53, "b5": 5.0,
     "A1": 0.3, "A2": 0.7, "A5": 1.0, "Cn1": None, "Cn2": None, "St_sh": 0.19, "Cd0": None, "Cm0": None,
-    "x_cp_bar": 0.2, "UACutout": 45.0, "filtCutOff": 20.0,
+    "x_cp_bar": 0.2, "UACutout": 45.0, "filtCutOff": 0.5,
 }  # fmt: skip
 
 
