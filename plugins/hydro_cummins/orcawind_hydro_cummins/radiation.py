@@ -14,8 +14,8 @@ MAX_STATES = 240  # beyond this a realization costs more per step than the direc
 
 
 def retardation_kernel(omega: np.ndarray, damping: np.ndarray, h: float, n: int) -> np.ndarray:
-    """K(k h), k = 0..n (n + 1, rows, columns), by the discrete cosine transform of B (n, rows, columns:
-    a body's 6 x 6, or its rows of multi-body data) sampled at omega_j = j pi / (n h), j = 0..n, as
+    """K(k h), k = 0..n (n + 1, rows, columns), by the discrete cosine transform of B (frequencies, rows,
+    columns: a body's 6 x 6, or its rows of multi-body data) sampled at omega_j = j pi / (n h), j = 0..n, as
     HydroDyn does (its dOmega = pi / RdtnTMax): B linear between the WAMIT frequencies, zero at omega = 0
     and above the highest. On that grid the kernel truncated at T = n h is the transform's exact
     inverse: the trapezoidal convolution of a velocity oscillating at omega_j returns B(omega_j),
