@@ -134,7 +134,8 @@ def test_stroke_limiter_stops_the_clump_below_the_pulley(ramp):
 def test_coupled_strong_wind(tmp_path):
     """The free platform with ROSCO in steady 11 m/s wind (about the rotor's largest thrust), still water,
     90 s from rest: the thrust pushes it onto the plateau; the clump rises; Line 1 never exceeds W by more
-    than 2 % and never goes slack (no zero-tension troughs: above its own pretension after the start);
+    than 2 % and never goes slack (no zero-tension troughs: within 5 % of its pretension or above it after
+    the first 2 s, within 10 % before);
     the clump stays between the seabed and the platform's centre pulley."""
     case = f"""
 [simulation]
@@ -166,7 +167,9 @@ channels = ["PtfmSurge", "PtfmHeave", "PtfmPitch", "FAIRTEN1", "WINCHTEN1", "WIN
     assert r["PtfmSurge"].max() > 12.0
     assert (z - hanging).max() > 3.0
     assert tension.max() < 1.02 * WEIGHT
-    assert tension.min() > 0.95 * tension[0]
+    # the start (the rotor set at 7.56 rpm and 0 deg into 11 m/s) dips it by 5 % at 0.4 s
+    assert tension.min() > 0.9 * tension[0]
+    assert tension[r["Time"] >= 2.0].min() > 0.95 * tension[0]
     # the lifted clump's vertical equilibrium in time: the wires carry its weight, its inertia (with added
     # mass) and its drag; 5 s means, within 5 % of W (the slack auxiliary chain's share is at most 4 %)
     wires = smooth(r["WINCHTEN1"] + r["WINCHTEN2"] + r["WINCHTEN3"])
