@@ -172,7 +172,7 @@ def test_steady12_floating():
     state, tower and blades flexible) against OpenFAST's steady12: the means over t >= 400 s of TwrBsMyt,
     RtAeroFxh and PtfmPitch within 3 %, OoPDefl1 within 5 % (the coupled issue's targets), IPDefl1 within
     10 %; the standard deviations of RtAeroFxh and RtAeroMxh within 3 % (the unsteady-aerodynamics issue's
-    target; measured -2.6 % and -2.9 %: mostly the start-up's surge oscillation still decaying, whose
+    target; measured -1.9 % and -2.4 %: mostly the start-up's surge oscillation still decaying, whose
     damping the radiation memory's low-frequency part sets, and the once-per-blade-passage ripple)."""
     import orcawind
 

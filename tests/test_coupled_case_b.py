@@ -18,8 +18,8 @@ CASE = ROOT / "validation" / "openfast_case_b.toml"  # the reference's wind box 
 CHECKS = {
     "RotSpeed": (0.01, 0.08),
     "GenPwr": (0.02, 0.05),
-    "RtAeroFxh": (0.02, 0.03),  # the unsteady-aerodynamics issue's target (measured +0.7 %, -1.1 %)
-    "RtAeroMxh": (0.02, 0.03),  # (measured +0.2 %, -2.0 %)
+    "RtAeroFxh": (0.02, 0.03),  # the unsteady-aerodynamics issue's target (measured +0.7 %, +0.5 %)
+    "RtAeroMxh": (0.02, 0.03),  # (measured +0.1 %, +1.0 %)
     "PtfmSurge": (0.02, 0.03),
     "PtfmHeave": (0.03, 0.03),
     "PtfmPitch": (0.02, 0.03),
