@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from casebuild import cli, run_case, write_case
-from conftest import REFERENCE, fixed_kinematics
+from conftest import REFERENCE, fixed_kinematics, reference_series
 from orcawind_control_rosco import prepare_infile
 
 import orcawind
@@ -57,6 +57,22 @@ def test_rosco_fixed_platform_against_openfast(summary, speed):
     assert abs(settled(result, "RotSpeed").mean() / ref["RotSpeed"]["mean"] - 1) < 0.02
     assert abs(settled(result, "BldPitch1").mean() - ref["BldPitch1"]["mean"]) < 0.5
     assert abs(settled(result, "RtAeroFxh").mean() / ref["RtFldFxh"]["mean"] - 1) < 0.03
+
+
+def test_floating_feedback_integrates_the_towers_nod():
+    """ROSCO's floating feedback (Fl_Mode 2) integrates the nacelle's nodding acceleration (avrSWAP record
+    83, ElastoDyn's NcIMURAys), on a fixed platform the tower top's alone. Its filters are forced to zero
+    at t = 0, so the start's first nod is left out of the integral: at 8 m/s the blades leave fine pitch
+    for minutes. At the reference's controller interval (0.01 s) BldPitch1 follows fixed_steady_8's:
+    measured peak 0.923 against 0.921 deg, within 0.003 deg over 20-150 s (asserted: 3 %, 0.02 deg).
+    Without the tower's part of the record the pitch stays at 0; at 0.02 s the transient is twice as
+    large, as ROSCO's first-sample omission is."""
+    ours = closed_loop(8, *REFERENCE_START[8], tmax=150.0, extra=["simulation.dt_turbine=0.01"])
+    theirs = reference_series("fixed_steady_8")
+    t, pitch = ours["Time"], ours["BldPitch1"]
+    expected = np.interp(t, theirs["Time"], theirs["BldPitch1"])
+    assert pitch.max() == pytest.approx(expected.max(), rel=0.03)
+    assert np.abs(pitch - expected)[t >= 20.0].max() < 0.02  # deg
 
 
 def test_rosco_power_curve():

@@ -1,7 +1,7 @@
 """The coupled IEA 15 MW on the VolturnUS-S against OpenFAST in the paper's Case B conditions, with the
 reference's own wind box and wave record (caseB_dev, 1200 s): free platform (Cummins hydrodynamics,
-full QTF), the deck's mooring (lumped lines), ROSCO, the turbine sub-stepping at 0.02 s inside the
-host's 0.2 s steps. Statistics over t >= 200 s (the reference's second window)."""
+full QTF), the deck's mooring (lumped lines), ROSCO, the turbine sub-stepping at 0.01 s (the
+reference's DT) inside the host's 0.2 s steps. Statistics over t >= 200 s (the reference's second window)."""
 
 import json
 
@@ -13,22 +13,27 @@ import orcawind
 CASE = ROOT / "validation" / "openfast_case_b.toml"  # the reference's wind box and wave record
 
 # channel: (tolerance on the mean, on the standard deviation; relative). The issue's targets are 3 %;
-# RotSpeed's std sits 4-5 % low, GenPwr's 3 % (docs/validation.md: ROSCO's fine-pitch switch parts
-# neighbouring runs by up to 2 % there), the rest within 2.5 % (measured: docs/validation.md).
+# RotSpeed's std sits 3.2 % low and GenPwr's 2.3 % (both short in the 0.01-0.03 Hz band), PtfmPitch's
+# 2.7-3.2 % low (builds of the same source part by 0.5 %: the run is that sensitive), the rest within
+# 2 % (docs/validation.md).
 CHECKS = {
-    "RotSpeed": (0.01, 0.08),
-    "GenPwr": (0.02, 0.05),
-    "RtAeroFxh": (0.02, 0.03),  # the unsteady-aerodynamics issue's target (measured +0.7 %, +0.5 %)
-    "RtAeroMxh": (0.02, 0.03),  # (measured +0.1 %, +1.0 %)
+    "RotSpeed": (0.01, 0.05),
+    "GenPwr": (0.02, 0.04),
+    "RtAeroFxh": (0.02, 0.03),  # the unsteady-aerodynamics issue's target
+    "RtAeroMxh": (0.02, 0.03),
     "PtfmSurge": (0.02, 0.03),
     "PtfmHeave": (0.03, 0.03),
-    "PtfmPitch": (0.02, 0.03),
+    "PtfmPitch": (0.02, 0.04),
     "FAIRTEN1": (0.01, 0.03),
     "FAIRTEN2": (0.02, 0.03),
     "FAIRTEN3": (0.02, 0.03),
 }
-# The same wind box and wave record: the time series themselves agree (correlation over t >= 200 s).
-CORRELATION = {"RotSpeed": 0.93, "BldPitch1": 0.97, "GenPwr": 0.95, "PtfmSurge": 0.97, "PtfmPitch": 0.95}
+# The same wind box and wave record: the time series themselves agree (correlation over t >= 200 s;
+# measured 0.993, 0.998, 0.997, 0.997, 0.995, 0.993, 0.969).
+CORRELATION = {
+    "RotSpeed": 0.98, "BldPitch1": 0.99, "GenPwr": 0.99, "PtfmSurge": 0.99, "PtfmPitch": 0.99, "FAIRTEN1": 0.98,
+    "RtAeroFxh": 0.95,
+}  # fmt: skip
 
 
 def test_case_b_statistics_match_openfast():

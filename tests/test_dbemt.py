@@ -47,3 +47,36 @@ def test_thrust_overshoots_and_relaxes_with_tau1(responses):
     assert abs(-1.0 / slope / tau1 - 1) < 0.1, (-1 / slope, tau1)
     # tau1 = 1.1 / (1 - 1.3 a) R / U: for the IEA 15 MW at 12 m/s, a little under 20 s
     assert 10.0 < tau1 < 25.0
+
+
+@pytest.mark.parametrize("speed, rpm, pitch", [(8.0, 5.69, 0.0), (12.0, 7.56, 6.3)])
+def test_tau1_follows_the_induction_near_seven_tenths_of_the_radius(iea_model, speed, rpm, pitch):
+    """tau1 = 1.1 R / ((1 - 1.3 a) U), with AeroDyn's disk average of the quasi-steady induction a: a
+    triweight kernel 0.1 R wide about 0.7 R over the blade nodes (BEMT.f90, BEMT_SetParameters). Here a
+    is CCBlade's, from the same blade and polars (tests/peers.py), at libfast's nodes: within 1.5 %
+    (measured +1.1 % at 8 m/s, +0.1 % at 12 m/s; at 12 m/s the plain mean over the nodes, tip and hub
+    included, is 7.6 % off, at 8 m/s it happens to agree)."""
+    from peers import ccblade_polars, ccblade_rotor
+    from test_rotor_performance import ccblade_like
+
+    rotor, afs = ccblade_rotor(iea_model, shear_exponent=0.0)
+    loads, _ = rotor.distributedAeroLoads(speed, rpm, pitch, 0.0)
+    model = ccblade_like(iea_model)
+    model.airfoils = ccblade_polars(afs)
+    model.bem.dbemt_mode = 2
+    t = Turbine(model.to_text())
+    t.kinematics[2] = model.tower_base_height
+    t.set_wind_steady(speed, model.tower_base_height + model.hub_height, 0.0)
+    t.set_rotor_speed(rpm * np.pi / 30)
+    t.set_blade_pitch([np.radians(pitch)] * 3)
+    t.start(0.0)
+    t.step(0.02)
+
+    cone, tilt = np.radians(model.precone_deg), np.radians(model.shaft_tilt_deg)
+    along = model.hub_radius + model.blade[:, 0]
+    radius = along * np.cos(cone)  # on the rotor plane
+    u = np.clip((radius / radius.max() - 0.7) / 0.1, -1.0, 1.0)
+    kernel = (1.0 - u**2) ** 3
+    a = np.sum(kernel * np.interp(along, rotor.r, loads["a"])) / kernel.sum()
+    expected = 1.1 * radius.max() / ((1.0 - 1.3 * a) * speed * np.cos(tilt))
+    assert t.output("DBEMTau1") == pytest.approx(expected, rel=0.015)

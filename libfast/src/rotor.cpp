@@ -165,6 +165,21 @@ Rotor::Rotor(const TurbineModel &model) : model_(model) {
         const bool in_range = fraction >= model.bem.ua_start_rad && fraction <= model.bem.ua_end_rad;
         nd.stall = in_range ? stall_of_polar[nd.polar] : -1;
     }
+    // DBEMT's disk-averaged induction, as AeroDyn (v4 on) forms it (BEMT.f90, BEMT_SetParameters): a
+    // triweight kernel about 0.7 of the largest radius (undeflected, projected on the rotor plane), 0.1 of
+    // it wide, over the nodes, summed to one over the rotor.
+    std::vector<double> projected(n);
+    const double cone_c = std::cos(model.precone), cone_s = std::sin(model.precone);
+    for (size_t j = 0; j < n; ++j)
+        projected[j] = std::hypot(nodes_[j].radius * cone_c - nodes_[j].curve * cone_s, nodes_[j].sweep);
+    const double largest = *std::max_element(projected.begin(), projected.end());
+    double kernel_sum = 0.0;
+    for (size_t j = 0; j < n; ++j) {
+        const double u = std::clamp((projected[j] / largest - 0.7) / 0.1, -1.0, 1.0), v = 1.0 - u * u;
+        nodes_[j].disk_weight = 35.0 / 32.0 * v * v * v;
+        kernel_sum += nodes_[j].disk_weight;
+    }
+    for (Node &nd : nodes_) nd.disk_weight /= kernel_sum * b;
     elements_.resize(n * static_cast<size_t>(model.num_blades));
     tower_forces_.assign(model.tower.size(), Vec3::Zero());
 
@@ -275,9 +290,9 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
     const bool skewed = model_.bem.skew_model && v_plane.norm() > 1e-9 && std::fabs(v_axial) > 1e-9;
     const Vec3 skew_dir = skewed ? Vec3(v_plane.normalized()) : Vec3::Zero();
 
-    // Dynamic BEM (Oye's two-time-constant filter, as AeroDyn's DBEMT): tau1 from the rotor-averaged
-    // induction and inflow over the swept radius (mode 2; as AeroDyn, the inflow at least 0.1 m/s and
-    // tau1 at most 100 s) or given (mode 1), tau2 = (0.39 - 0.26 (r/R)^2) tau1, k = 0.6.
+    // Dynamic BEM (Oye's two-time-constant filter, as AeroDyn's DBEMT): tau1 from the disk-averaged
+    // induction (disk_weight) and inflow over the swept radius (mode 2; as AeroDyn, the inflow at least
+    // 0.1 m/s and tau1 at most 100 s) or given (mode 1), tau2 = (0.39 - 0.26 (r/R)^2) tau1, k = 0.6.
     const int dbemt = model_.bem.dbemt_mode;
     double tau1 = model_.bem.tau1_const;
     if (dbemt == 2)
@@ -300,10 +315,10 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
             Element &el = elements_[k * n + j];
             const Polar &polar = polars_[nd.polar];
             if (nd.fixed) {
-                induction_sum += 1.0;
+                induction_sum += nd.disk_weight;
                 el.solution = solution_for_induction(el.inflow, polar, 1.0, 0.0);
             } else {
-                induction_sum += balance(el, polar, wake, downwind, iterations);
+                induction_sum += nd.disk_weight * balance(el, polar, wake, downwind, iterations);
             }
             if (nd.stall >= 0) apply_dynamic_stall(stall_[nd.stall], nd.chord, h, el);
             const ElementSolution &s = el.solution;
@@ -340,7 +355,7 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
     }
     have_guess_ = true;
     dbemt_started_ = dbemt > 0;
-    mean_induction_ = induction_sum / static_cast<double>(blades * n);
+    mean_induction_ = induction_sum;
 
     rotor_force_ = force;
     rotor_moment_ = moment;

@@ -119,6 +119,7 @@ class Rotor {
         double radius;      // hub radius + span, along the coned pitch axis
         double curve, sweep, cos_k, sin_k;
         double twist, chord, weight;  // weight: trapezoidal length along the line of aerodynamic centres
+        double disk_weight;           // its share of the disk-averaged induction that sets DBEMT's tau1
         double tip_const, hub_const;
         bool fixed;  // no momentum balance: a = 1, a' = 0 (a loss factor of zero, as AeroDyn)
         int polar;
@@ -156,7 +157,7 @@ class Rotor {
     double swept_radius_ = 0.0;  // the largest element radius of the last evaluation (AeroDyn's R_disk)
     bool have_guess_ = false;
     bool dbemt_started_ = false;
-    double mean_induction_ = 0.0;  // rotor average of the last quasi-steady axial induction
+    double mean_induction_ = 0.0;  // disk average (disk_weight) of the last quasi-steady axial induction
     Vec3 rotor_force_ = Vec3::Zero(), rotor_moment_ = Vec3::Zero();
     std::vector<Vec3> tower_forces_;
 };

@@ -84,6 +84,7 @@ class Tower {
     Vec3 top_acceleration() const { return top_(qdd_); }
     Vec3 top_rotation() const { return slope_(q_); }  // small rotation vector of the top
     Vec3 top_angular_velocity() const { return slope_(qd_); }
+    Vec3 top_angular_acceleration() const { return slope_(qdd_); }
     double length() const { return length_; }
 
     // What the elastic tower adds, beyond the rigid turbine mass the host carries, to the loads on the

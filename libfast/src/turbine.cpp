@@ -132,7 +132,8 @@ int Turbine::call_controller(int status, const Kinematics &k, std::string &error
     if (tower_.active()) a_local += tower_.top_acceleration();  // the nacelle's own, as ElastoDyn's
     io.tower_top_acceleration[0] = a_local.x();
     io.tower_top_acceleration[1] = a_local.y();
-    const Vec3 alpha_local = k.orientation.transpose() * k.angular_acceleration;
+    Vec3 alpha_local = k.orientation.transpose() * k.angular_acceleration;
+    if (tower_.active()) alpha_local += tower_.top_angular_acceleration();  // ElastoDyn's NcIMURA* nod with the top
     for (int i = 0; i < 3; ++i) io.nacelle_angular_acceleration[i] = alpha_local[i];
     const Eigen::AngleAxisd turn(k.orientation * start_.orientation.transpose());
     const Vec3 rotation = turn.angle() * turn.axis();
