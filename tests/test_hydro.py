@@ -498,3 +498,15 @@ def test_the_load_change_it_announces_is_that_of_its_loads(tmp_path):
             assert np.abs(change[:3]).max() > 1e4  # N: a 4 m sea's excitation moves over 0.2 s
     finally:
         sim.finalize()
+
+
+def test_a_host_step_too_long_for_the_wamit_frequencies_is_refused():
+    """The kernel's frequency grid ends at pi / dt_global: a step beyond pi / (highest WAMIT frequency),
+    0.628 s for this deck's 5 rad/s, would leave the damping above it out. A clear error instead, naming
+    the key, the value and the longest step (HydroDyn refuses such an RdtnDT too)."""
+    from orcawind.errors import CaseError
+
+    case = load_case(Path(__file__).resolve().parents[1] / "examples" / "volturnus_decay" / "case.toml",
+                     ["simulation.dt_global=0.8"])  # fmt: skip
+    with pytest.raises(CaseError, match=r"simulation\.dt_global: 0\.8 s .* expected dt_global <= 0\.628 s"):
+        Simulation(case)

@@ -28,7 +28,7 @@ import numpy as np
 
 from orcawind import checkpoint
 from orcawind.bodies import BodyState
-from orcawind.errors import DeckError, OrcawindError
+from orcawind.errors import CaseError, DeckError, OrcawindError
 from orcawind.io.data import resolve
 from orcawind.io.openfast import DeckFile
 from orcawind.io.wamit import radiation_dofs, read_excitation, read_hydrostatics, read_qtf, read_radiation
@@ -168,6 +168,14 @@ class Cummins:
         self.origin = case.body(ctx.name).position
         # Radiation memory on the host's step.
         self.h = case.dt_global
+        if np.pi / self.h < radiation.omega.max():  # HydroDyn refuses such an RdtnDT too
+            raise CaseError(
+                ctx.file,
+                "simulation.dt_global",
+                f"{self.h:g} s samples the radiation damping of {root}.1 up to pi / dt = {np.pi / self.h:.3g} rad/s, "
+                f"below its highest frequency {radiation.omega.max():.3g} rad/s; expected dt_global <= "
+                f"{np.pi / radiation.omega.max():.3g} s",
+            )
         tmax = opts["radiation_tmax"] or hd.number("RdtnTMax")
         kernel = retardation_kernel(
             radiation.omega, radiation.damping[:, mine][:, :, self.columns], self.h, int(np.ceil(tmax / self.h))

@@ -28,11 +28,10 @@ def retardation_kernel(omega: np.ndarray, damping: np.ndarray, h: float, n: int)
          for i in range(rows) for j in range(columns)],
         axis=1,
     )  # fmt: skip
-    weights = np.full(n + 1, np.pi / (n * h))
-    weights[[0, -1]] *= 0.5
-    k = np.arange(n + 1)
-    cosine = np.cos(np.pi / n * np.outer(k, k)) * weights  # cos(omega_j tau_k) = cos(pi j k / n)
-    return (2 / np.pi * cosine @ b).reshape(n + 1, rows, columns)
+    # K_k = 2 / pi sum_j w_j B_j cos(pi j k / n), trapezoidal weights w_j = pi / (n h): a DCT-I, the FFT
+    # of B's even extension (O(n log n): the direct sum's n x n cosines are 290 MB at h = 0.01 s)
+    even = np.concatenate([b, b[-2:0:-1]])
+    return (np.fft.rfft(even, axis=0).real / (n * h)).reshape(n + 1, rows, columns)
 
 
 def markov_parameters(kernel: np.ndarray, h: float) -> np.ndarray:
