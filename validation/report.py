@@ -127,6 +127,7 @@ def section_case_b() -> tuple[str, dict]:
         "rigid": run(CASE_B_DEV, *RIGID),
     }
     ours = late(runs["default"], WINDOW)
+    case = orcawind.load_case(CASE_B_DEV)
     met = sum(
         abs(relative(float(getattr(np, "max" if k == "max" else k)(ours[c])), stats[c][k])) <= TARGET[k]
         for c in CHANNELS
@@ -137,7 +138,8 @@ def section_case_b() -> tuple[str, dict]:
         "",
         "The reference's own TurbSim box (`caseB_dev.bts`) and wave record (`caseB_dev_wave.txt`), 1200 s,",
         f"statistics over t ≥ {WINDOW:g} s; case file `validation/openfast_case_b.toml`, default options",
-        "(sub-step-averaged loads, extrapolated kinematics, 0.2 s host step, 0.02 s turbine step).",
+        f"(sub-step-averaged loads, extrapolated kinematics, {case.dt_global:g} s host step, {case.dt_turbine:g} s"
+        " turbine step: ROSCO called as often as the reference called it; the deck's initial rotor speed and pitch).",
         f"Targets: mean and std within 3 %, maximum within 5 % (✗ marks a miss); {met} of {3 * len(CHANNELS)} met."
         " A value within a std of zero is compared in its units. Platform angles are compared as ElastoDyn"
         " defines them (its small-rotation angles; orcawind records Z-Y-X Euler angles, which differ at second"
