@@ -321,3 +321,16 @@ def test_rosco_leaves_no_files_behind(tmp_path):
     done = cli("run", str(EXAMPLE), "--tmax", "2", "--quiet", "--out", str(tmp_path / "r.mcap"), cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["r.mcap"]
+
+
+def test_rosco_debug_files_are_named_as_under_openfast(tmp_path):
+    """logging_level 2 and 3 write ROSCO's .RO.dbg, .dbg2 and .dbg3 beside the run, named after the turbine as
+    OpenFAST names them after the case (ROSCO strips avcOUTNAME's last extension: OpenFAST passes
+    "<case>.SrvD"). Given the bare name, ROSCO opened .dbg and .dbg2 as one file and its Fortran runtime
+    stopped the process."""
+    sets = ["--set", "turbines.T1.controller.logging_level=3"]
+    done = cli("run", str(EXAMPLE), "--tmax", "2", "--quiet", "--out", str(tmp_path / "r.mcap"), *sets, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["T1.RO.dbg", "T1.RO.dbg2", "T1.RO.dbg3", "r.mcap"]
+    rows = (tmp_path / "T1.RO.dbg2").read_text().splitlines()
+    assert "WE_Vw" in rows[1] and len(rows) > 100  # a header, units, then a row every 0.02 s

@@ -64,7 +64,9 @@ class Rosco:
         self._folder = Path(tempfile.mkdtemp(prefix="orcawind-controller-"))
         try:
             prepared = prepare_infile(infile, self._folder, opts["logging_level"])
-            outname = Path.cwd() / self.ctx.name if opts["logging_level"] > 0 else self._folder / self.ctx.name
+            # ROSCO names its files after avcOUTNAME up to its last dot, as OpenFAST passes "<case>.SrvD"
+            name = f"{self.ctx.name}.SrvD"
+            outname = (Path.cwd() if opts["logging_level"] > 0 else self._folder) / name
             dt = opts["dt"] if opts["dt"] is not None else model.controller_dt
             turbine.set_controller_bladed(library, prepared, outname, dt)
         except BaseException:
