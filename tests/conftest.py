@@ -26,6 +26,13 @@ def reference_series(name: str) -> dict[str, np.ndarray]:
     return {n: data[:, i] for i, n in enumerate(names)}
 
 
+def pytest_xdist_auto_num_workers(config) -> int:
+    """`-n auto`: a worker per core the process may use, at most 4 (a worker's coupled runs take up to
+    ~1 GB, and beyond 4 the longest test files set the wall time anyway)."""
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    return max(1, min(4, cores))
+
+
 # Generated inputs (Kaimal boxes) go to a cache of the test session's own, inherited by subprocesses.
 os.environ["ORCAWIND_CACHE"] = tempfile.mkdtemp(prefix="orcawind-test-cache-")
 
