@@ -9,7 +9,9 @@ endif()
 
 include("${CMAKE_CURRENT_LIST_DIR}/../cmake/eigen.cmake")
 
-add_library(fast SHARED
+# libfast's sources compiled once, position-independent, for the shared library here and for the
+# FMU shim (fmu/), which links the same objects in statically.
+add_library(fast_objects OBJECT
   src/api.cpp
   src/bem.cpp
   src/blade.cpp
@@ -22,13 +24,18 @@ add_library(fast SHARED
   src/structure.cpp
   src/tower.cpp
   src/turbine.cpp)
-target_include_directories(fast PUBLIC include PRIVATE src)
-target_link_libraries(fast PRIVATE Eigen3::Eigen ${CMAKE_DL_LIBS})
-set_target_properties(fast PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_compile_options(fast PRIVATE -Wall -Wextra -Wpedantic)
+target_include_directories(fast_objects PUBLIC include PRIVATE src)
+target_link_libraries(fast_objects PRIVATE Eigen3::Eigen)
+set_target_properties(fast_objects PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden
+                                              VISIBILITY_INLINES_HIDDEN ON)
+target_compile_options(fast_objects PRIVATE -Wall -Wextra -Wpedantic)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
-  target_compile_options(fast PRIVATE -O3)
+  target_compile_options(fast_objects PRIVATE -O3)
 endif()
+
+add_library(fast SHARED $<TARGET_OBJECTS:fast_objects>)
+target_include_directories(fast PUBLIC include)
+target_link_libraries(fast PRIVATE ${CMAKE_DL_LIBS})
 
 # C tests of the ABI (for the sanitizer builds in CI): cmake -DLIBFAST_TESTS=ON -DLIBFAST_TEST_MODEL=file
 option(LIBFAST_TESTS "build the C ABI tests" OFF)

@@ -1,7 +1,7 @@
 # The FMI 3.0 co-simulation shim over libfast: one self-contained shared library (libfast linked in
 # statically, its symbols kept private) that `orcawind export-fmu` copies into an FMU as
-# binaries/x86_64-linux/<modelIdentifier>.so. It compiles libfast's own sources: built after libfast/
-# in the wheel, or on its own (cmake -S libfast/fmu -B build/fmu), bringing libfast/ in.
+# binaries/x86_64-linux/<modelIdentifier>.so. It links libfast's own objects (libfast/'s fast_objects):
+# built after libfast/ in the wheel, or on its own (cmake -S libfast/fmu -B build/fmu), bringing libfast/ in.
 cmake_minimum_required(VERSION 3.18)
 if(NOT TARGET fast)
   project(orcawind_fmu LANGUAGES CXX)
@@ -9,20 +9,9 @@ if(NOT TARGET fast)
 endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
-include("${CMAKE_CURRENT_LIST_DIR}/../../cmake/eigen.cmake")
-get_target_property(LIBFAST_DIR fast SOURCE_DIR)
-get_target_property(LIBFAST_SOURCES fast SOURCES)
-list(TRANSFORM LIBFAST_SOURCES PREPEND "${LIBFAST_DIR}/")
-
-add_library(fast_static STATIC ${LIBFAST_SOURCES})
-target_include_directories(fast_static PUBLIC "${LIBFAST_DIR}/include" PRIVATE "${LIBFAST_DIR}/src")
-target_link_libraries(fast_static PRIVATE Eigen3::Eigen ${CMAKE_DL_LIBS})
-set_target_properties(fast_static PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden
-                                             VISIBILITY_INLINES_HIDDEN ON)
-target_compile_options(fast_static PRIVATE -Wall -Wextra -Wpedantic $<$<CONFIG:Release>:-O3>)
 
 add_library(orcawind_fmu SHARED fmu.cpp config.cpp)
-target_link_libraries(orcawind_fmu PRIVATE fast_static ${CMAKE_DL_LIBS})
+target_link_libraries(orcawind_fmu PRIVATE fast_objects ${CMAKE_DL_LIBS})
 set_target_properties(orcawind_fmu PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_compile_options(orcawind_fmu PRIVATE -Wall -Wextra -Wpedantic $<$<CONFIG:Release>:-O3>)
 # only the fmi3* functions are exported: libfast's lf_* stay inside, so no other libfast in the
