@@ -8,8 +8,6 @@ from __future__ import annotations
 
 import io
 import json
-import os
-import tempfile
 import zipfile
 from collections.abc import Mapping
 from pathlib import Path
@@ -18,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from .errors import OrcawindError
+from .io.atomic import write_atomically
 
 FORMAT = 3  # 3: the turbine loads held over the last step; 2: the host's and the lumped mooring's states per
 # group of bodies and of lines
@@ -51,13 +50,7 @@ def write(path: Path, case_data: Mapping, arrays: Mapping[str, np.ndarray]) -> N
     content = {"format": np.array(FORMAT), "case": np.frombuffer(case_text(case_data).encode(), np.uint8)}
     content.update(arrays)
     try:
-        fd, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
-        with os.fdopen(fd, "wb") as f:
-            np.savez(f, **content)
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(temporary, 0o666 & ~mask)  # as an ordinary new file (mkstemp makes it private)
-        os.replace(temporary, path)
+        write_atomically(path, lambda f: np.savez(f, **content))
     except OSError as exc:
         raise CheckpointError(f"cannot write the checkpoint {path}: {exc.strerror or exc}") from None
 

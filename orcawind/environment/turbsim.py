@@ -12,15 +12,14 @@ rotor sees the slice of time t + (width / 2 - x) / speed."""
 
 from __future__ import annotations
 
-import os
 import struct
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import OrcawindError
+from ..io.atomic import write_atomically
 
 HEADER = struct.Struct("<h4i6f3f3fi")
 
@@ -110,12 +109,4 @@ def write_bts(path: str | Path, field: FullField) -> None:
         8 if field.periodic else 7, nz, ny, tower.shape[1], nt, dz, dy, field.dt, field.mean_speed,
         field.hub_height, field.z[0], *np.column_stack([slope, intercept]).ravel(), len(text),
     )  # fmt: skip
-    path = Path(path)  # written whole, then renamed: a reader never sees half a box (parallel runs share caches)
-    handle, partial = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".partial")
-    try:
-        with os.fdopen(handle, "wb") as out:
-            out.write(header + text + raw.tobytes())
-        os.replace(partial, path)
-    except BaseException:
-        Path(partial).unlink(missing_ok=True)
-        raise
+    write_atomically(Path(path), lambda f: f.write(header + text + raw.tobytes()))  # parallel runs share caches
