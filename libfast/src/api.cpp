@@ -26,8 +26,9 @@ constexpr double kTimeTolerance = 1e-9;  // s, relative to the step
 // Saved states: magic, format, library version, model fingerprint, payload size, payload, checksum.
 // kStateFormat changes whenever a component's saved layout does.
 constexpr char kStateMagic[8] = {'L', 'F', 'S', 'T', 'A', 'T', 'E', '\0'};
-constexpr std::uint32_t kStateFormat = 6;  // 2: the sections' dynamic stall; 3: the blade modes; 4: the coupled structure;
-                                           // 5: the loads on the yaw bearing; 6: the blades' aerodynamic stiffness
+constexpr std::uint32_t kStateFormat = 7;  // 2: the sections' dynamic stall; 3: the blade modes; 4: the coupled structure;
+                                           // 5: the loads on the yaw bearing; 6: the blades' aerodynamic stiffness;
+                                           // 7: the inflow angles' sines and cosines
 constexpr size_t kStateHeader = sizeof kStateMagic + 3 * sizeof(std::uint32_t) + 2 * sizeof(std::uint64_t);
 constexpr size_t kStateTrailer = sizeof(std::uint64_t);
 
@@ -518,7 +519,8 @@ LF_EXPORT int lf_section_response(lf_turbine *t, int airfoil, int mode, double c
         const lf::Coefficients k =
             mode == 0 ? polar(alpha[i])
             : i == 0  ? stall.start(state, alpha[i])
-                      : stall.step(state, mode, alpha[i], speed[i], chord, dt, t->turbine.model().bem.speed_of_sound);
+                      : stall.step(state, mode, lf::angle(alpha[i]), speed[i], chord, dt,
+                                   t->turbine.model().bem.speed_of_sound);
         cl[i] = k.cl, cd[i] = k.cd, cm[i] = k.cm;
     }
     return t->ok();

@@ -19,9 +19,9 @@ double prandtl(double c, double sphi) {
 }
 
 // Ning's residual at inflow angle phi, with the induction factors it implies.
-Residual residual(double phi, const ElementInflow &in, const Polar &polar, const BemSwitches &sw) {
-    const double s = std::sin(phi), c = std::cos(phi);
-    const Coefficients k = polar(phi - in.theta);
+Residual residual(const Angle &phi_, const ElementInflow &in, const Polar &polar, const BemSwitches &sw) {
+    const double phi = phi_.value, s = phi_.sin, c = phi_.cos;
+    const Coefficients k = polar(phi - in.theta.value);
     const double cn = k.cl * c + (sw.ai_drag ? k.cd * s : 0.0);
     const double ct = k.cl * s - (sw.ti_drag ? k.cd * c : 0.0);
     double f = 1.0;
@@ -104,54 +104,53 @@ double brent(F &&f, double lo, double hi, double flo, double fhi, double tol, in
 // slope: one or two residual evaluations when the inflow changes little
 // between sub-steps. Returns false (and the bracketed solve takes over) if
 // they leave the momentum region or do not settle.
-bool secant_from_guess(const ElementInflow &in, const Polar &polar, const BemSwitches &sw, double guess,
-                       double &slope, double &phi, Residual &at_phi, int &evaluations) {
-    double x0 = guess;
+bool secant_from_guess(const ElementInflow &in, const Polar &polar, const BemSwitches &sw, const Angle &guess,
+                       double &slope, Angle &phi, Residual &at_phi, int &evaluations) {
+    Angle x0 = guess;
     Residual r0 = residual(x0, in, polar, sw);
     ++evaluations;
-    double x1 = x0 + (x0 + 1e-7 < 0.5 * kPi ? 1e-7 : -1e-7);
+    double step = x0.value + 1e-7 < 0.5 * kPi ? 1e-7 : -1e-7;
     if (std::isfinite(slope) && slope != 0.0) {
-        const double step = -r0.value / slope;
+        step = -r0.value / slope;
         if (std::fabs(step) < sw.tolerance) {
             phi = x0, at_phi = r0;
             return true;
         }
-        x1 = x0 + step;
     }
     for (int i = 0; i < 8; ++i) {
-        if (!(x1 > kEps && x1 < 0.5 * kPi)) return false;
+        const Angle x1 = turned(x0, step);
+        if (!(x1.value > kEps && x1.value < 0.5 * kPi)) return false;
         const Residual r1 = residual(x1, in, polar, sw);
         ++evaluations;
         if (r1.value == r0.value) return false;
-        slope = (r1.value - r0.value) / (x1 - x0);
-        const double step = -r1.value / slope;
+        slope = (r1.value - r0.value) / (x1.value - x0.value);
+        step = -r1.value / slope;
         if (std::fabs(step) < sw.tolerance) {
             phi = x1, at_phi = r1;
             return true;
         }
         x0 = x1, r0 = r1;
-        x1 += step;
     }
     return false;
 }
 
 }  // namespace
 
-Induction solve_induction(const ElementInflow &in, const Polar &polar, const BemSwitches &sw, double phi_guess,
-                          bool have_guess, double &slope) {
+Induction solve_induction(const ElementInflow &in, const Polar &polar, const BemSwitches &sw, const Angle *guess,
+                          double &slope) {
     // No momentum balance without both a through-flow and a rotation: the
     // element sees the undisturbed relative wind.
-    if (!(in.vx > 1e-6 && in.vy > 1e-6)) return {std::atan2(in.vx, in.vy), 0.0, 0.0, 0};
+    if (!(in.vx > 1e-6 && in.vy > 1e-6)) return {angle(std::atan2(in.vx, in.vy)), 0.0, 0.0, 0};
 
     int evaluations = 0;
-    double phi = 0.0;
+    Angle phi;
     Residual r{};
-    if (!(have_guess && phi_guess > kEps && phi_guess < 0.5 * kPi &&
-          secant_from_guess(in, polar, sw, phi_guess, slope, phi, r, evaluations))) {
+    if (!(guess && guess->value > kEps && guess->value < 0.5 * kPi &&
+          secant_from_guess(in, polar, sw, *guess, slope, phi, r, evaluations))) {
         slope = 0.0;  // unknown until the next secant step
         // Ning's brackets: the momentum region first, then the propeller
         // brake, then the region beyond 90 degrees.
-        auto f = [&](double x) { return residual(x, in, polar, sw).value; };
+        auto f = [&](double x) { return residual(angle(x), in, polar, sw).value; };
         double lo = kEps, hi = 0.5 * kPi;
         double flo = f(lo), fhi = f(hi);
         evaluations += 2;
@@ -165,7 +164,7 @@ Induction solve_induction(const ElementInflow &in, const Polar &polar, const Bem
             evaluations += 4;
         }
         int iterations = 0;
-        phi = brent(f, lo, hi, flo, fhi, sw.tolerance, sw.max_iter, iterations);
+        phi = angle(brent(f, lo, hi, flo, fhi, sw.tolerance, sw.max_iter, iterations));
         r = residual(phi, in, polar, sw);
         evaluations += iterations + 1;
     }
@@ -174,14 +173,14 @@ Induction solve_induction(const ElementInflow &in, const Polar &polar, const Bem
 
 ElementSolution element_solution(const ElementInflow &in, const Polar &polar, const Induction &ind) {
     ElementSolution out;
-    out.phi = ind.phi;
+    out.phi = ind.phi.value;
     out.a = ind.a;
     out.ap = ind.ap;
-    out.alpha = ind.phi - in.theta;
+    out.alpha = ind.phi.value - in.theta.value;
     const double ux = in.vx * (1.0 - ind.a), uy = in.vy * (1.0 + ind.ap);
     out.w = std::sqrt(ux * ux + uy * uy);
     const Coefficients k = polar(out.alpha);
-    const double s = std::sin(ind.phi), c = std::cos(ind.phi);
+    const double s = ind.phi.sin, c = ind.phi.cos;
     out.cn = k.cl * c + k.cd * s;
     out.ct = k.cl * s - k.cd * c;
     out.cm = k.cm;
@@ -189,8 +188,10 @@ ElementSolution element_solution(const ElementInflow &in, const Polar &polar, co
     return out;
 }
 
+// The inflow angle of the induced velocities, its sine and cosine those of the velocity's direction.
 ElementSolution solution_for_induction(const ElementInflow &in, const Polar &polar, double a, double ap) {
-    const double phi = std::atan2(in.vx * (1.0 - a), in.vy * (1.0 + ap));
+    const double ux = in.vx * (1.0 - a), uy = in.vy * (1.0 + ap), w = std::sqrt(ux * ux + uy * uy);
+    const Angle phi = w == 0.0 ? Angle{} : Angle{std::atan2(ux, uy), ux / w, uy / w};
     return element_solution(in, polar, {phi, a, ap, 0});
 }
 

@@ -5,6 +5,7 @@
 // bracketed root finder always converges.
 #pragma once
 
+#include "angle.hpp"
 #include "model.hpp"
 #include "polar.hpp"
 
@@ -13,14 +14,15 @@ namespace lf {
 struct ElementInflow {
     double vx;         // wind normal to the rotor cone, relative to the element, + downwind (m/s)
     double vy;         // in-plane, relative, + against the blade motion (m/s)
-    double theta;      // twist + pitch (rad)
+    Angle theta;       // twist + pitch (rad)
     double solidity;   // B c / (2 pi r)
     double tip_const;  // B (R - r) / (2 r), or negative without tip loss
     double hub_const;  // B (r - R_hub) / (2 R_hub), or negative without hub loss
 };
 
 struct Induction {
-    double phi = 0, a = 0, ap = 0;  // inflow angle (rad), axial and tangential induction
+    Angle phi;                      // inflow angle (rad)
+    double a = 0, ap = 0;           // axial and tangential induction
     int evaluations = 0;            // residual evaluations it took
 };
 
@@ -31,11 +33,11 @@ struct ElementSolution {
     double sin_phi = 0, cos_phi = 1;
 };
 
-// Solves for the inflow angle: secant steps from `phi_guess` (the previous
-// sub-step's solution) with `slope` (the residual's slope there, updated in
-// place), and Ning's brackets with Brent's method if those do not settle.
-Induction solve_induction(const ElementInflow &in, const Polar &polar, const BemSwitches &sw, double phi_guess,
-                          bool have_guess, double &slope);
+// Solves for the inflow angle: secant steps from `guess` (the previous
+// sub-step's solution, null for none) with `slope` (the residual's slope there,
+// updated in place), and Ning's brackets with Brent's method if those do not settle.
+Induction solve_induction(const ElementInflow &in, const Polar &polar, const BemSwitches &sw, const Angle *guess,
+                          double &slope);
 
 // Section coefficients and relative speed for a solved inflow angle.
 ElementSolution element_solution(const ElementInflow &in, const Polar &polar, const Induction &ind);

@@ -68,8 +68,10 @@ Vec3 tower_influence(const Vec3 &u, const Vec3 &axis, const Vec3 &d, double diam
 // the static polar): advanced by h, held at the last step's values for a re-evaluation (h = 0).
 void Rotor::apply_dynamic_stall(const DynamicStall &stall, double chord, double h, Element &el) const {
     ElementSolution &s = el.solution;
+    const Angle &theta = el.inflow.theta;
+    const Angle alpha{s.alpha, s.sin_phi * theta.cos - s.cos_phi * theta.sin, s.cos_phi * theta.cos + s.sin_phi * theta.sin};
     const Coefficients k = !el.stall.started ? stall.start(el.stall, s.alpha)
-                           : h > 0.0        ? stall.step(el.stall, model_.bem.ua_mode, s.alpha, s.w, chord, h,
+                           : h > 0.0        ? stall.step(el.stall, model_.bem.ua_mode, alpha, s.w, chord, h,
                                                          model_.bem.speed_of_sound)
                                             : el.stall.last;
     s.cn = k.cl * s.cos_phi + k.cd * s.sin_phi;
@@ -80,7 +82,8 @@ void Rotor::apply_dynamic_stall(const DynamicStall &stall, double chord, double 
 // An element's momentum balance, its induction filtered by the dynamic wake (Oye) and redistributed by
 // the skewed wake (Pitt/Peters); sets its solution and returns the quasi-steady axial induction.
 double Rotor::balance(Element &el, const Polar &polar, const Wake &wake, double downwind, long &iterations) const {
-    const Induction ind = solve_induction(el.inflow, polar, model_.bem, el.phi_guess, have_guess_, el.slope);
+    const Induction ind =
+        solve_induction(el.inflow, polar, model_.bem, have_guess_ ? &el.phi_guess : nullptr, el.slope);
     el.phi_guess = ind.phi;
     iterations += ind.evaluations;
     double a = ind.a, ap = ind.ap;
@@ -148,7 +151,7 @@ Rotor::Rotor(const TurbineModel &model) : model_(model) {
         nd.sweep = curved ? mn[j].sweep_ac : 0.0;
         nd.cos_k = curved ? std::cos(mn[j].curve_ang) : 1.0;
         nd.sin_k = curved ? std::sin(mn[j].curve_ang) : 0.0;
-        nd.twist = mn[j].twist;
+        nd.twist = angle(mn[j].twist);
         nd.chord = mn[j].chord;
         const double left = j > 0 ? along[j] - along[j - 1] : 0.0;
         const double right = j + 1 < n ? along[j + 1] - along[j] : 0.0;
@@ -234,8 +237,9 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
         const Vec3 et = xs.cross(radial);
         const Vec3 ez0 = cc * radial + sc * xs;
         const Vec3 en0 = cc * xs - sc * radial;
+        const Angle pitch = angle(in.pitch[k]);
         if (structure) {
-            const double cp = std::cos(in.pitch[k]), sp = std::sin(in.pitch[k]);
+            const double cp = pitch.cos, sp = pitch.sin;
             frame.axes.col(0) = cp * en0 + sp * et;
             frame.axes.col(1) = sp * en0 - cp * et;
             frame.axes.col(2) = ez0;
@@ -265,17 +269,20 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
             if (model_.bem.tower_potential || model_.bem.tower_shadow) {
                 Vec3 offset = el.position - base.position;
                 const double height = offset.dot(tower_axis);
-                if (flex) offset -= rot * tower->displacement(height);  // from the deflected tower axis
                 double diameter = 0.0, cd = 0.0;
-                if (tower_section(model_.tower, height, diameter, cd))
+                if (tower_section(model_.tower, height, diameter, cd)) {
+                    if (flex) offset -= rot * tower->displacement(height);  // from the deflected tower axis
                     u = tower_influence(u, tower_axis, offset - height * tower_axis, diameter, cd,
                                         model_.bem.tower_potential, model_.bem.tower_shadow);
+                }
             }
             const Vec3 v_rel = u - v_struct;
             v_sum += v_rel;  // the rotor averages (RtVAvgxh, skew, tau1) see the tower, as AeroDyn's
             el.inflow.vx = v_rel.dot(el.normal);
             el.inflow.vy = -v_rel.dot(et);
-            el.inflow.theta = nd.twist + in.pitch[k];
+            const Angle &twist = nd.twist;
+            el.inflow.theta = {twist.value + pitch.value, twist.sin * pitch.cos + twist.cos * pitch.sin,
+                               twist.cos * pitch.cos - twist.sin * pitch.sin};
             el.inflow.solidity = blades * nd.chord / (2.0 * kPi * el.radius);
             el.inflow.tip_const = nd.tip_const;
             el.inflow.hub_const = nd.hub_const;

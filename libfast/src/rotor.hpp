@@ -118,7 +118,8 @@ class Rotor {
     struct Node {  // constant, per blade node
         double radius;      // hub radius + span, along the coned pitch axis
         double curve, sweep, cos_k, sin_k;
-        double twist, chord, weight;  // weight: trapezoidal length along the line of aerodynamic centres
+        Angle twist;
+        double chord, weight;  // weight: trapezoidal length along the line of aerodynamic centres
         double disk_weight;           // its share of the disk-averaged induction that sets DBEMT's tau1
         double tip_const, hub_const;
         bool fixed;  // no momentum balance: a = 1, a' = 0 (a loss factor of zero, as AeroDyn)
@@ -130,7 +131,7 @@ class Rotor {
         double radius = 0.0;  // from the shaft axis, deflected (AeroDyn's rLocal)
         ElementInflow inflow;
         ElementSolution solution;
-        double phi_guess = 0.0;
+        Angle phi_guess;     // the last quasi-steady inflow angle, where the next solve starts
         double slope = 0.0;  // of the BEM residual at phi_guess
         // dynamic BEM (Oye): quasi-steady, intermediate and filtered induced velocities (axial, tangential)
         double w_qs[2] = {0, 0}, w_int[2] = {0, 0}, w[2] = {0, 0};

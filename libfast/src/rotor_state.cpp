@@ -23,7 +23,7 @@ void each_stall_field(StallState &s, F &&f) {
 void Rotor::save(StateWriter &w) const {
     w.put(static_cast<std::uint64_t>(elements_.size()));
     for (const Element &el : elements_) {
-        w.put(el.phi_guess), w.put(el.slope);
+        w.put(el.phi_guess.value), w.put(el.phi_guess.sin), w.put(el.phi_guess.cos), w.put(el.slope);
         for (int c = 0; c < 2; ++c) w.put(el.w_qs[c]), w.put(el.w_int[c]), w.put(el.w[c]);
         StallState stall = el.stall;
         each_stall_field(stall, [&w](const auto &x) { w.put(x); });
@@ -37,7 +37,7 @@ void Rotor::save(StateWriter &w) const {
 void Rotor::restore(StateReader &r) {
     r.expect_count(elements_.size(), "rotor: blade elements");
     for (Element &el : elements_) {
-        r.get(el.phi_guess), r.get(el.slope);
+        r.get(el.phi_guess.value), r.get(el.phi_guess.sin), r.get(el.phi_guess.cos), r.get(el.slope);
         for (int c = 0; c < 2; ++c) r.get(el.w_qs[c]), r.get(el.w_int[c]), r.get(el.w[c]);
         each_stall_field(el.stall, [&r](auto &x) { r.get(x); });
     }

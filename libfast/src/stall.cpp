@@ -15,17 +15,6 @@ double wrap(double a) { return a - 2.0 * kPi * std::floor((a + kPi) / (2.0 * kPi
 
 double decay(double x) { return std::exp(-x); }
 
-// cos and sin of a small angle by their series (to 1e-9 below 0.25 rad), the library's beyond.
-void rotation(double delta, double &c, double &s) {
-    if (std::fabs(delta) > 0.25) {
-        c = std::cos(delta), s = std::sin(delta);
-        return;
-    }
-    const double d2 = delta * delta;
-    c = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
-    s = delta * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
-}
-
 // Kirchhoff's square-root separation point for a force coefficient c on the attached slope.
 double kirchhoff_sqrt_f(double c, double slope, double alpha, double alpha0) {
     const double attached = slope * (alpha - alpha0);
@@ -95,11 +84,12 @@ Coefficients DynamicStall::start(StallState &s, double alpha) const {
     return s.last;
 }
 
-Coefficients DynamicStall::step(StallState &s, int mode, double alpha, double speed, double chord, double h,
-                                double speed_of_sound) const {
+Coefficients DynamicStall::step(StallState &s, int mode, const Angle &angle_of_attack, double speed, double chord,
+                                double h, double speed_of_sound) const {
+    const double alpha = angle_of_attack.value;
     if (!s.started || speed < kMinSpeed) return start(s, alpha);
     Coefficients k = mode == 6 ? oye(s, alpha, speed, chord, h)
-                               : beddoes_leishman(s, alpha, speed, chord, h, speed_of_sound);
+                               : beddoes_leishman(s, angle_of_attack, speed, chord, h, speed_of_sound);
     // Beyond the cut-out the static polar holds, blended in over the last degrees before it.
     const double beyond = std::fabs(wrap(alpha)) - (u_.cutout - kCutoutBlend);
     if (beyond > 0.0) {
@@ -111,8 +101,9 @@ Coefficients DynamicStall::step(StallState &s, int mode, double alpha, double sp
     return k;
 }
 
-Coefficients DynamicStall::beddoes_leishman(StallState &s, double alpha_in, double speed, double chord, double h,
-                                            double speed_of_sound) const {
+Coefficients DynamicStall::beddoes_leishman(StallState &s, const Angle &angle_of_attack, double speed, double chord,
+                                            double h, double speed_of_sound) const {
+    const double alpha_in = angle_of_attack.value;
     const UnsteadyConstants &u = u_;
     // The angle of attack through a first-order low-pass at the reduced frequency filter_cutoff (AeroDyn's
     // filtCutOff, v3 on): at f = k U / (pi c) Hz, so exp(-2 pi f h) = exp(-2 k U h / c).
@@ -199,9 +190,8 @@ Coefficients DynamicStall::beddoes_leishman(StallState &s, double alpha_in, doub
     s.c_v = c_v;
     // Lift and drag on the flow direction: the static forces at alpha_e turned by the lag
     // delta = alpha - alpha_e (the induced drag of the lag), plus the increments on the chord axes.
-    double cd_, sd_;
-    rotation(alpha_in - alpha_e, cd_, sd_);
-    const double ca = std::cos(alpha_in), sa = std::sin(alpha_in);
+    const Angle lag = turned(Angle{}, alpha_in - alpha_e);
+    const double cd_ = lag.cos, sd_ = lag.sin, ca = angle_of_attack.cos, sa = angle_of_attack.sin;
     const double d = st.cd - u.cd0;
     return {st.cl * cd_ - d * sd_ + dcn * ca + dcc * sa, st.cl * sd_ + d * cd_ + dcn * sa - dcc * ca + u.cd0, cm};
 }

@@ -22,6 +22,7 @@
 
 #include <vector>
 
+#include "angle.hpp"
 #include "model.hpp"
 #include "polar.hpp"
 
@@ -51,7 +52,7 @@ class DynamicStall {
     Coefficients start(StallState &s, double alpha) const;
     // Advances the state by h > 0 with the section at `alpha` (rad) in a relative wind of `speed`
     // (m/s); returns the dynamic coefficients. mode: 3 Beddoes-Leishman, 6 Oye.
-    Coefficients step(StallState &s, int mode, double alpha, double speed, double chord, double h,
+    Coefficients step(StallState &s, int mode, const Angle &alpha, double speed, double chord, double h,
                       double speed_of_sound) const;
 
   private:
@@ -61,7 +62,7 @@ class DynamicStall {
         double cl_fs;   // fully separated lift (Oye)
     };
     Row row(double alpha) const;
-    Coefficients beddoes_leishman(StallState &s, double alpha, double speed, double chord, double h,
+    Coefficients beddoes_leishman(StallState &s, const Angle &alpha, double speed, double chord, double h,
                                   double speed_of_sound) const;
     Coefficients oye(StallState &s, double alpha, double speed, double chord, double h) const;
 
