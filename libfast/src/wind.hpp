@@ -62,8 +62,10 @@ struct SteadyWind {
         const double x = c * p.x() + s * p.y(), y = -s * p.x() + c * p.y();
         double k = (now.time - (x - x_start) / field_speed) / field_dt;
         if (periodic) {
-            k = std::fmod(k, static_cast<double>(nt));
-            if (k < 0) k += nt;
+            if (!(k >= 0.0 && k < nt)) {  // wrapped only outside the box's first period (NaN stays NaN)
+                k = std::fmod(k, static_cast<double>(nt));
+                if (k < 0) k += nt;
+            }
         } else {
             k = k > 0.0 ? std::min(k, static_cast<double>(nt - 1)) : 0.0;
         }
@@ -77,17 +79,16 @@ struct SteadyWind {
         cell(k, periodic ? nt + 1 : nt, it, ft);
         cell((y - y0) / dy, ny, iy, fy);
         cell((p.z() - z0) / dz, nz, iz, fz);
-        Vec3 w = Vec3::Zero();
-        for (int a = 0; a < 2; ++a) {
-            const int t = (it + a) % nt;
-            const double wt = a ? ft : 1 - ft;
-            for (int b = 0; b < (nz > 1 ? 2 : 1); ++b)
-                for (int d = 0; d < (ny > 1 ? 2 : 1); ++d) {
-                    const double weight = wt * (b ? fz : 1 - fz) * (d ? fy : 1 - fy);
-                    const float *v = field + ((static_cast<size_t>(t) * nz + iz + b) * ny + iy + d) * 3;
-                    w += weight * Vec3(v[0], v[1], v[2]);
-                }
-        }
+        // the four grid points around p in one time slice (a single row or column weighs its neighbour 0)
+        const size_t up = nz > 1 ? 3 * static_cast<size_t>(ny) : 0, right = ny > 1 ? 3 : 0;
+        const double w00 = (1 - fz) * (1 - fy), w01 = (1 - fz) * fy, w10 = fz * (1 - fy), w11 = fz * fy;
+        const auto slice = [&](int t) {
+            const float *v = field + ((static_cast<size_t>(t) * nz + iz) * ny + iy) * 3;
+            return Vec3(w00 * v[0] + w01 * v[right] + w10 * v[up] + w11 * v[up + right],
+                        w00 * v[1] + w01 * v[right + 1] + w10 * v[up + 1] + w11 * v[up + right + 1],
+                        w00 * v[2] + w01 * v[right + 2] + w10 * v[up + 2] + w11 * v[up + right + 2]);
+        };
+        const Vec3 w = (1 - ft) * slice(it) + ft * slice(it + 1 < nt ? it + 1 : 0);  // it < nt: cell's bounds
         return Vec3(c * w.x() - s * w.y(), s * w.x() + c * w.y(), w.z());
     }
 };
