@@ -131,6 +131,11 @@ class Turbine:
             )
         )
 
+    def set_wind_probe(self, point=None) -> None:
+        """Where Wind1VelX/Y/Z sample the wind: a fixed global point (m), or None for the moving hub."""
+        at = self._ffi.NULL if point is None else [float(x) for x in point]
+        self._check(self._lib.lf_set_wind_probe(self._h, at))
+
     def set_rotor_speed(self, omega: float) -> None:
         self._check(self._lib.lf_set_rotor_speed(self._h, omega))
 

@@ -72,3 +72,19 @@ def test_reference_and_kaimal_boxes_drive_the_rotor(tmp_path):
     for run in (reference, kaimal):
         assert 9.0 < run["Wind1VelX"].mean() < 15.0
         assert run["Wind1VelX"].std() > 0.3 and run["RtAeroFxh"].std() > 1e4
+
+
+def test_a_wind_probe_samples_a_fixed_point_and_changes_nothing_else(tmp_path):
+    """With `wind_probe` at (0, 0, 150) (OpenFAST's InflowWind point in the reference deck) the same front
+    as above passes Wind1VelX at 39.5 s + (0 - x_start) / U, later than it passes the hub upwind of the
+    tower; the loads are those of the run without the probe, to the last bit."""
+    name = steady_box(tmp_path, lambda t, z: np.full_like(z, 8.0 if t < 40 else 12.0), 80, 1.0, False)
+    wind = f'kind = "turbsim"\nfile = "{name}"'
+    probe = "wind_probe = [0.0, 0.0, 150.0]"
+    probed = run_case(tmp_path, rotor_case(8.0, wind_extra=wind, tmax=40.0, turbine_extra=probe))
+    at_hub = run_case(tmp_path, rotor_case(8.0, wind_extra=wind, tmax=40.0))
+    crossing = probed["Time"][np.argmax(probed["Wind1VelX"] > 10.0)]
+    assert abs(crossing - (39.5 - 150.0 / 8.0)) <= 0.2 + 1e-9  # one output step
+    assert probed["Time"][np.argmax(at_hub["Wind1VelX"] > 10.0)] < crossing - 1.0  # the hub, upwind, sees it first
+    for channel in ("RtAeroFxh", "RtAeroMxh", "RtVAvgxh"):
+        assert np.array_equal(probed[channel], at_hub[channel]), channel

@@ -45,7 +45,7 @@ CHANNELS = [
     "RotSpeed", "BldPitch1", "GenPwr", "RtAeroFxh", "PtfmSurge", "PtfmHeave", "PtfmPitch", "PtfmYaw",
     "FAIRTEN1", "FAIRTEN2", "FAIRTEN3",
 ]  # fmt: skip
-ALSO = ["GenTq", "RtAeroMxh", "PtfmSway", "PtfmRoll", "TwrBsFxt", "TwrBsMyt"]  # shown, not targeted
+ALSO = ["Wind1VelX", "RtVAvgxh", "GenTq", "RtAeroMxh", "PtfmSway", "PtfmRoll", "TwrBsFxt", "TwrBsMyt"]  # shown
 CONVERGENCE = ["PtfmSurge", "PtfmPitch", "RotSpeed", "GenPwr", "RtAeroFxh", "FAIRTEN1"]
 # the rigid turbine, for comparison (the default is the deck's flexible tower and blades, as OpenFAST ran it)
 RIGID = ("turbines.T1.tower_flexible=false", "turbines.T1.blade_flexible=false")

@@ -85,8 +85,8 @@ extern "C" {
 
 /* cffi-begin */
 #define LF_VERSION_MAJOR 0
-#define LF_VERSION_MINOR 10
-#define LF_VERSION_PATCH 1
+#define LF_VERSION_MINOR 11
+#define LF_VERSION_PATCH 0
 
 #define LF_KIN_SIZE 24
 #define LF_LOADS_SIZE 6
@@ -152,6 +152,11 @@ int lf_set_wind_uniform(lf_turbine *t, int n, const double *times, const double 
  * and unchanged while the turbine runs (no copy is made). */
 int lf_bind_wind_field(lf_turbine *t, const float *field, int nt, int nz, int ny, double dt, double y0, double dy,
                        double z0, double dz, double speed, double direction, int periodic, double x_start);
+
+/* Where the outputs Wind1VelX/Y/Z sample the wind: a fixed point (m, global, as InflowWind's
+ * WindVxiList/WindVyiList/WindVziList), or NULL for the moving hub (the default). The controller's
+ * hub wind speed is the hub's either way. */
+int lf_set_wind_probe(lf_turbine *t, const double *point);
 
 /* Rotor speed (rad/s, positive clockwise seen from upwind): prescribed for
  * good without a controller; the initial speed with one. */

@@ -28,7 +28,7 @@ constexpr double kTimeTolerance = 1e-9;  // s, relative to the step
 constexpr char kStateMagic[8] = {'L', 'F', 'S', 'T', 'A', 'T', 'E', '\0'};
 constexpr std::uint32_t kStateFormat = 7;  // 2: the sections' dynamic stall; 3: the blade modes; 4: the coupled structure;
                                            // 5: the loads on the yaw bearing; 6: the blades' aerodynamic stiffness;
-                                           // 7: the inflow angles' sines and cosines
+                                           // 7: the inflow angles' sines and cosines, the hub's wind
 constexpr size_t kStateHeader = sizeof kStateMagic + 3 * sizeof(std::uint32_t) + 2 * sizeof(std::uint64_t);
 constexpr size_t kStateTrailer = sizeof(std::uint64_t);
 
@@ -268,6 +268,15 @@ LF_EXPORT int lf_set_wind_steady(lf_turbine *t, double speed, double ref_height,
     if (shear_exponent != 0.0 && !(ref_height > 0.0))
         return t->fail(LF_ERR_ARGUMENT, "lf_set_wind_steady: ref_height must be > 0 with shear, got " + std::to_string(ref_height));
     t->turbine.wind = {speed, ref_height, shear_exponent, direction, upflow, {}, {}};
+    return t->ok();
+    LF_END(t)
+}
+
+LF_EXPORT int lf_set_wind_probe(lf_turbine *t, const double *point) {
+    LF_GUARD(t)
+    if (point && !finite(point, 3)) return t->fail(LF_ERR_ARGUMENT, "lf_set_wind_probe: non-finite point");
+    const lf::Vec3 p = point ? lf::Vec3(point[0], point[1], point[2]) : lf::Vec3::Zero();
+    t->turbine.set_wind_probe(point ? &p : nullptr);
     return t->ok();
     LF_END(t)
 }

@@ -373,7 +373,8 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
     const Vec3 m_hub = moment - (hub - base.position).cross(force);
     const Vec3 zh = std::cos(in.azimuth) * zs - std::sin(in.azimuth) * ys;
     const Vec3 yh = zh.cross(xs);
-    const Vec3 wind_hub = wind.at(hub, now);
+    hub_wind_ = wind.at(hub, now);
+    const Vec3 sampled = has_probe_ ? wind.at(probe_, now) : hub_wind_;
     const double area = kPi * swept_radius_ * swept_radius_;
     const double qa = 0.5 * rho * area * v_axial * v_axial;
     const double power = m_hub.dot(xs) * in.omega;
@@ -383,9 +384,9 @@ void Rotor::evaluate(const Kinematics &base, const SteadyWind &wind, double time
     ch[kAzimuth] = az * 180.0 / kPi;
     ch[kRotSpeed] = in.omega * 30.0 / kPi;
     for (int k = 0; k < 3; ++k) ch[kBldPitch1 + k] = k < blades ? in.pitch[k] * 180.0 / kPi : 0.0;
-    ch[kWind1VelX] = wind_hub.x();
-    ch[kWind1VelY] = wind_hub.y();
-    ch[kWind1VelZ] = wind_hub.z();
+    ch[kWind1VelX] = sampled.x();
+    ch[kWind1VelY] = sampled.y();
+    ch[kWind1VelZ] = sampled.z();
     ch[kRtAeroFxh] = force.dot(xs);
     ch[kRtAeroFyh] = force.dot(yh);
     ch[kRtAeroFzh] = force.dot(zh);

@@ -104,6 +104,10 @@ class Rotor {
     void evaluate(const Kinematics &base, const SteadyWind &wind, double time, double h, const RotorInputs &in,
                   double *loads, double *channels, const Tower *tower = nullptr, Blades *structure = nullptr);
     const Vec3 &shaft_axis() const { return shaft_axis_; }  // turbine frame, + downwind
+    // Where Wind1VelX/Y/Z sample the wind: a fixed global point (as InflowWind's WindVxiList), or null:
+    // the moving hub.
+    void set_wind_probe(const Vec3 *point) { probe_ = point ? *point : Vec3(), has_probe_ = point != nullptr; }
+    const Vec3 &hub_wind() const { return hub_wind_; }  // global, at the hub, of the last evaluation
     // Of the last evaluation, global frame: the rotor's aerodynamic force and moment about the tower
     // base, the drag of each tower node (zero without tower drag).
     const Vec3 &rotor_force() const { return rotor_force_; }
@@ -160,6 +164,8 @@ class Rotor {
     bool dbemt_started_ = false;
     double mean_induction_ = 0.0;  // disk average (disk_weight) of the last quasi-steady axial induction
     Vec3 rotor_force_ = Vec3::Zero(), rotor_moment_ = Vec3::Zero();
+    Vec3 hub_wind_ = Vec3::Zero(), probe_ = Vec3::Zero();
+    bool has_probe_ = false;
     std::vector<Vec3> tower_forces_;
 };
 

@@ -29,7 +29,7 @@ void Rotor::save(StateWriter &w) const {
         each_stall_field(stall, [&w](const auto &x) { w.put(x); });
     }
     w.put(have_guess_), w.put(dbemt_started_), w.put(mean_induction_);
-    w.put_matrix(rotor_force_), w.put_matrix(rotor_moment_);
+    w.put_matrix(rotor_force_), w.put_matrix(rotor_moment_), w.put_matrix(hub_wind_);
     w.put(static_cast<std::uint64_t>(tower_forces_.size()));
     for (const Vec3 &f : tower_forces_) w.put_matrix(f);
 }
@@ -42,7 +42,7 @@ void Rotor::restore(StateReader &r) {
         each_stall_field(el.stall, [&r](auto &x) { r.get(x); });
     }
     r.get(have_guess_), r.get(dbemt_started_), r.get(mean_induction_);
-    r.get_matrix(rotor_force_), r.get_matrix(rotor_moment_);
+    r.get_matrix(rotor_force_), r.get_matrix(rotor_moment_), r.get_matrix(hub_wind_);
     r.expect_count(tower_forces_.size(), "rotor: tower drag nodes");
     for (Vec3 &f : tower_forces_) r.get_matrix(f);
 }

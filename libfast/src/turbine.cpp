@@ -120,7 +120,7 @@ int Turbine::call_controller(int status, const Kinematics &k, std::string &error
     io.electrical_power = io.shaft_power * model_.generator_efficiency;
     const Vec3 x_nacelle = k.orientation.col(0);
     const double heading = std::atan2(x_nacelle.y(), x_nacelle.x());
-    const double wx = channels_[kWind1VelX], wy = channels_[kWind1VelY];
+    const double wx = rotor_.hub_wind().x(), wy = rotor_.hub_wind().y();  // the hub's, whatever Wind1Vel* samples
     io.hub_wind_speed = std::hypot(wx, wy);
     io.nacelle_heading = heading;
     io.yaw_error = std::remainder(std::atan2(wy, wx) - heading, 2.0 * kPi);

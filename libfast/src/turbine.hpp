@@ -32,6 +32,7 @@ class Turbine {
     double dt;
     void set_controller(std::unique_ptr<Controller> controller, double dt);
     void set_pitch_actuator(int kind, double parameter, double damping, double rate_limit);
+    void set_wind_probe(const Vec3 *point) { rotor_.set_wind_probe(point); }
 
     // Each returns an LF_ status; on failure `error` says why.
     int start(const Kinematics &k, double t0, std::string &error);

@@ -153,6 +153,12 @@ int main(int argc, char **argv) {
         EXPECT(lf_bind_wind_field(t, field, 4, 3, 5, NAN, -50.0, 25.0, 100.0, 50.0, 10.0, 0.0, 1, 0.0) == LF_ERR_ARGUMENT);
         EXPECT(lf_bind_wind_field(t, field, 4, 3, 5, 0.5, -50.0, 25.0, 100.0, 50.0, 10.0, 0.0, 1, INFINITY) == LF_ERR_ARGUMENT);
         EXPECT(lf_bind_wind_field(t, field, 4, 3, 5, 0.5, -50.0, 25.0, 100.0, 50.0, 10.0, 0.3, 0, 130.0) == LF_OK);
+        {
+            const double probe[3] = {0.0, 0.0, 150.0}, bad[3] = {0.0, NAN, 150.0};
+            EXPECT(lf_set_wind_probe(NULL, probe) == LF_ERR_NULL);
+            EXPECT(lf_set_wind_probe(t, bad) == LF_ERR_ARGUMENT);
+            EXPECT(lf_set_wind_probe(t, probe) == LF_OK && lf_set_wind_probe(t, NULL) == LF_OK);
+        }
         EXPECT(lf_bind_kinematics(t, kin) == LF_OK && lf_bind_loads(t, loads) == LF_OK);
         EXPECT(lf_bind_outputs(t, out, n) == LF_OK && lf_set_rotor_speed(t, 0.7) == LF_OK);
         EXPECT(lf_start(t, 0.0) == LF_OK);

@@ -26,6 +26,14 @@ OPTIONS = {
     ),
     "position": Option("vector", None, "tower base in the body frame; default (0, 0, TowerBsHt)", "m", length=3),
     "heading": Option("number", 0.0, "rotation of the turbine about the body's z axis", "deg"),
+    "wind_probe": Option(
+        "vector",
+        None,
+        "the fixed point (global) where the channels Wind1VelX/Y/Z sample the wind, as OpenFAST's InflowWind "
+        "WindVxiList/WindVyiList/WindVziList; default: the moving hub. The controller sees the hub's wind either way",
+        "m",
+        length=3,
+    ),
     "rotor_speed": Option("number", None, "prescribed rotor speed; default: the deck's RotSpeed", "rpm"),
     "pitch": Option("number", None, "prescribed collective blade pitch; default: the deck's BlPitch(1)", "deg"),
     "azimuth": Option("number", 0.0, "initial azimuth of blade 1 (0 = up)", "deg"),
@@ -145,6 +153,7 @@ class BemTurbine:
             self.lib.set_wind_uniform(wind.times, wind.speeds, ref, wind.shear_exponent, wind.direction, wind.upflow)
         else:
             self.lib.set_wind_steady(wind.speed, ref, wind.shear_exponent, wind.direction, wind.upflow)
+        self.lib.set_wind_probe(opts["wind_probe"])
         rpm = opts["rotor_speed"] if opts["rotor_speed"] is not None else model.rotor_speed_rpm
         pitch = opts["pitch"] if opts["pitch"] is not None else model.blade_pitch_deg
         self.lib.set_rotor_speed(rpm * np.pi / 30.0)
