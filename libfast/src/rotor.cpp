@@ -69,7 +69,8 @@ Vec3 tower_influence(const Vec3 &u, const Vec3 &axis, const Vec3 &d, double diam
 void Rotor::apply_dynamic_stall(const DynamicStall &stall, double chord, double h, Element &el) const {
     ElementSolution &s = el.solution;
     const Angle &theta = el.inflow.theta;
-    const Angle alpha{s.alpha, s.sin_phi * theta.cos - s.cos_phi * theta.sin, s.cos_phi * theta.cos + s.sin_phi * theta.sin};
+    const Angle alpha{s.alpha, s.sin_phi * theta.cos - s.cos_phi * theta.sin,
+                      s.cos_phi * theta.cos + s.sin_phi * theta.sin};  // phi - theta
     const Coefficients k = !el.stall.started ? stall.start(el.stall, s.alpha)
                            : h > 0.0        ? stall.step(el.stall, model_.bem.ua_mode, alpha, s.w, chord, h,
                                                          model_.bem.speed_of_sound)

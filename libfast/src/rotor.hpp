@@ -124,7 +124,7 @@ class Rotor {
         double curve, sweep, cos_k, sin_k;
         Angle twist;
         double chord, weight;  // weight: trapezoidal length along the line of aerodynamic centres
-        double disk_weight;           // its share of the disk-averaged induction that sets DBEMT's tau1
+        double disk_weight;    // its share of the disk-averaged induction that sets DBEMT's tau1
         double tip_const, hub_const;
         bool fixed;  // no momentum balance: a = 1, a' = 0 (a loss factor of zero, as AeroDyn)
         int polar;
