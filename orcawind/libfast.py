@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from functools import cache
 from importlib.resources import files
 from pathlib import Path
@@ -131,7 +131,7 @@ class Turbine:
             )
         )
 
-    def set_wind_probe(self, point=None) -> None:
+    def set_wind_probe(self, point: Sequence[float] | None = None) -> None:
         """Where Wind1VelX/Y/Z sample the wind: a fixed global point (m), or None for the moving hub."""
         at = self._ffi.NULL if point is None else [float(x) for x in point]
         self._check(self._lib.lf_set_wind_probe(self._h, at))

@@ -15,9 +15,12 @@ def pitch_step(model, mode):
     t.set_rotor_speed(7.56 * np.pi / 30)
     t.set_blade_pitch([np.radians(6.3)] * 3)
     t.start(0.0)
-    for k in range(1, 151):
+    last_turn = []  # the thrust over the last revolution before the step (8 s at 7.56 rpm): its mean
+    for k in range(1, 151):  # is the steady state's, without the tilted rotor's 3P ripple
         t.step(0.2 * k)
-    before = t.output("RtAeroFxh")
+        if k > 110:
+            last_turn.append(t.output("RtAeroFxh"))
+    before = np.mean(last_turn)
     t.set_blade_pitch([np.radians(4.3)] * 3)
     times, thrust = [], []
     for k in range(151, 1051):
@@ -37,7 +40,9 @@ def responses(_iea_model):
 def test_thrust_overshoots_and_relaxes_with_tau1(responses):
     qs_before, _, _, qs = responses[0]
     before, tau1, t, thrust = responses[2]
-    assert abs(before / qs_before - 1) < 1e-4  # the same steady state as quasi-steady BEM
+    # the same steady state as quasi-steady BEM, but for the tilted rotor's 1P variation of the induction,
+    # which DBEMT filters: the means differ by about 1e-4 (1.2e-4 measured, with dynamic stall or without)
+    assert abs(before / qs_before - 1) < 3e-4
     assert abs(thrust[-1] / qs[-1] - 1) < 2e-3  # and again after the step
     assert thrust[0] > qs[0] + 0.5 * (thrust.max() - qs[0]) and thrust.max() > 1.03 * qs[-1]  # overshoot
     # late in the relaxation the slow filter dominates: the excess decays as exp(-t / tau1)

@@ -56,8 +56,8 @@ def test_attached_flow_step_follows_the_indicial_response(section, _iea_model, c
     (s in semi-chords travelled, beta^2 = 1 - M^2), the discrete form of Wagner's function, applied to
     the angle of attack after AeroDyn's first-order low-pass at the reduced frequency filtCutOff
     (f = k U / (pi c)), summed here as the superposition of the filtered angle's increments: with the
-    deck's filter (k = 0.5, 0.05 s here) from 0.3 s after the step, when the impulsive load of the
-    filtered angle's rate has decayed; without it from 0.1 s."""
+    deck's filter (k = 0.5, 0.05 s here) from 0.4 s after the step, when the impulsive load of the
+    pitch rate (which AeroDyn passes through the filter once more) has decayed; without it from 0.1 s."""
     turbine, airfoil, chord, u = section
     if cutoff is not None:
         model = copy.deepcopy(_iea_model)
@@ -80,7 +80,7 @@ def test_attached_flow_step_follows_the_indicial_response(section, _iea_model, c
         s = 2 * SPEED * np.maximum(tau, 0.0) / chord
         return 1 - u["A1"] * np.exp(-u["b1"] * beta2 * s) - u["A2"] * np.exp(-u["b2"] * beta2 * s)
 
-    for after in (0.3, 0.4, 0.6, 0.8) if cutoff is None else (0.1, 0.2, 0.4, 0.8):
+    for after in (0.4, 0.6, 0.8) if cutoff is None else (0.1, 0.2, 0.4, 0.8):
         n = np.searchsorted(t, 0.1 + after)
         expected = np.sum(increments[: n + 1] * wagner(t[n] - t[: n + 1]))
         got = (cl[n] - static[0]) / (static[1] - static[0])
@@ -92,15 +92,16 @@ def test_the_angle_filter_acts_at_a_reduced_frequency(section, _iea_model, speed
     """AeroDyn (OpenFAST v3 on) reads filtCutOff as a reduced frequency k_c (default 0.5): the angle of
     attack's low-pass sits at k_c U / (pi c) Hz. In the attached range (4 +- 0.5 deg) the section is
     linear, so dividing its lift response with the deck's filter by the one without leaves the filter's
-    own transfer function, (1 - d) / (1 - d exp(-i w dt)) with d = exp(-2 k_c U dt / c): at reduced
-    frequencies 0.02-0.2 and either relative speed, within 0.2 deg and 0.2 %. (Read as Hz, the
-    default 20 Hz filter was ten times faster at 60 m/s and its lag twice as large at 30 m/s as at 60.)"""
+    own transfer function, (1 - d) / (1 - d exp(-i w dt)) with d = exp(-2 k_c U dt / c), but for the
+    impulsive load of the pitch rate, which AeroDyn filters once more: at reduced frequencies 0.02 and
+    0.05 and either relative speed, the phase within 0.02 deg and the gain within 0.6 %. (Read as Hz,
+    the default 20 Hz filter lagged 0.9 deg at 60 m/s and k = 0.05 instead of 5.6.)"""
     _, airfoil, chord, u = section
     model = copy.deepcopy(_iea_model)
     model.airfoils[airfoil].unsteady["filtCutOff"] = 1e4
     unfiltered = Turbine(model.to_text())
     filtered = section[0]
-    for k in (0.02, 0.05, 0.2):
+    for k in (0.02, 0.05):
         w = 2.0 * k * speed / chord
         dt = 2 * np.pi / w / 2000
         t = np.arange(0.0, 6 * 2 * np.pi / w, dt)
@@ -115,8 +116,8 @@ def test_the_angle_filter_acts_at_a_reduced_frequency(section, _iea_model, speed
         d = np.exp(-2.0 * u["filtCutOff"] * speed * dt / chord)
         expected = (1 - d) / (1 - d * np.exp(-1j * w * dt))
         ratio = parts[0] / parts[1]
-        assert abs(abs(ratio) / abs(expected) - 1) < 0.002, (k, abs(ratio), abs(expected))
-        assert abs(np.degrees(np.angle(ratio / expected))) < 0.2, (k, np.degrees(np.angle(ratio)))
+        assert abs(abs(ratio) / abs(expected) - 1) < 0.006, (k, abs(ratio), abs(expected))
+        assert abs(np.degrees(np.angle(ratio / expected))) < 0.02, (k, np.degrees(np.angle(ratio)))
 
 
 def test_beddoes_leishman_loop_through_stall(section):

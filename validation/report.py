@@ -117,17 +117,17 @@ def comparison_table(ours: dict[str, np.ndarray], stats: dict, channels: list[st
     return "\n".join(rows)
 
 
-def section_case_b() -> tuple[str, dict]:
+def section_case_b() -> str:
     stats = reference("caseB_dev_from200")["stats"]
+    case = orcawind.load_case(CASE_B_DEV)
     runs = {
-        "default": run(CASE_B_DEV),
+        "default": openfast_angles(orcawind.simulate(case).channels),
         "paper": run(CASE_B_DEV, "simulation.turbine_loads=terminal", "simulation.kinematics=held"),
         "perturbed": run(CASE_B_DEV, "simulation.newton_tolerance=1e-6"),
         "threads": run_elsewhere({"OPENBLAS_NUM_THREADS": "2"}, CASE_B_DEV),
         "rigid": run(CASE_B_DEV, *RIGID),
     }
     ours = late(runs["default"], WINDOW)
-    case = orcawind.load_case(CASE_B_DEV)
     met = sum(
         abs(relative(float(getattr(np, "max" if k == "max" else k)(ours[c])), stats[c][k])) <= TARGET[k]
         for c in CHANNELS
@@ -185,7 +185,7 @@ def section_case_b() -> tuple[str, dict]:
         "",
         comparison_table(rigid, stats, [*CHANNELS, "TwrBsFxt", "TwrBsMyt", "RtAeroMxh"], targeted=False),
     ]
-    return "\n".join(text), runs
+    return "\n".join(text)
 
 
 def section_steady_and_decays() -> str:
@@ -337,8 +337,7 @@ def main() -> None:
     parser.add_argument("-o", "--output", default=str(ROOT / "docs" / "validation.md"))
     args = parser.parse_args()
     start = time.perf_counter()
-    case_b, _ = section_case_b()
-    parts = [case_b, section_steady_and_decays(), section_unsteady(), section_convergence()]
+    parts = [section_case_b(), section_steady_and_decays(), section_unsteady(), section_convergence()]
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=ROOT)
     head = [
         "# Validation",

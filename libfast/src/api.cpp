@@ -26,9 +26,10 @@ constexpr double kTimeTolerance = 1e-9;  // s, relative to the step
 // Saved states: magic, format, library version, model fingerprint, payload size, payload, checksum.
 // kStateFormat changes whenever a component's saved layout does.
 constexpr char kStateMagic[8] = {'L', 'F', 'S', 'T', 'A', 'T', 'E', '\0'};
-constexpr std::uint32_t kStateFormat = 7;  // 2: the sections' dynamic stall; 3: the blade modes; 4: the coupled structure;
+constexpr std::uint32_t kStateFormat = 8;  // 2: the sections' dynamic stall; 3: the blade modes; 4: the coupled structure;
                                            // 5: the loads on the yaw bearing; 6: the blades' aerodynamic stiffness;
-                                           // 7: the inflow angles' sines and cosines, the hub's wind
+                                           // 7: the inflow angles' sines and cosines, the hub's wind;
+                                           // 8: Beddoes-Leishman's chordwise separation and flow-state factors
 constexpr size_t kStateHeader = sizeof kStateMagic + 3 * sizeof(std::uint32_t) + 2 * sizeof(std::uint64_t);
 constexpr size_t kStateTrailer = sizeof(std::uint64_t);
 

@@ -13,8 +13,9 @@ namespace {
 template <class F>
 void each_stall_field(StallState &s, F &&f) {
     f(s.started);
-    for (double *x : {&s.alpha, &s.dalpha, &s.q, &s.dq, &s.x1, &s.x2, &s.d_alpha, &s.d_q, &s.cn_p, &s.d_p,
-                      &s.f_prime, &s.d_f, &s.c_v, &s.cn_v, &s.tau_v, &s.fs, &s.last.cl, &s.last.cd, &s.last.cm})
+    for (double *x : {&s.alpha, &s.q, &s.q_f, &s.k_alpha_f, &s.k_q_f, &s.k_alpha_lag, &s.k_q_lag, &s.x1, &s.x2,
+                      &s.cn_p, &s.d_p, &s.f_prime, &s.d_f, &s.f_prime_c, &s.d_f_c, &s.f_pp, &s.sigma1, &s.sigma3,
+                      &s.c_v, &s.cn_v, &s.tau_v, &s.fs, &s.last.cl, &s.last.cd, &s.last.cm})
         f(*x);
 }
 

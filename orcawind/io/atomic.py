@@ -10,6 +10,16 @@ from pathlib import Path
 from typing import BinaryIO
 
 
+def _process_umask() -> int:
+    """The umask, read once at import (os.umask sets it while reading it, for the whole process)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+_UMASK = _process_umask()
+
+
 def write_atomically(path: Path, write: Callable[[BinaryIO], None]) -> None:
     """`write` fills the temporary file; it then takes `path`'s place, with an ordinary new file's
     permissions (mkstemp makes it private). An OSError leaves no temporary file behind."""
@@ -18,9 +28,7 @@ def write_atomically(path: Path, write: Callable[[BinaryIO], None]) -> None:
     try:
         with os.fdopen(fd, "wb") as f:
             write(f)
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(temporary, 0o666 & ~mask)
+        os.chmod(temporary, 0o666 & ~_UMASK)
         os.replace(temporary, path)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
