@@ -173,3 +173,41 @@ def test_pitching_moment_turns_into_shaft_torque_on_a_coned_rotor(iea_model):
     assert torque > 0.0  # a nose-down moment on blades coned upwind drives the rotor
     assert t.output("RtAeroMxh") == pytest.approx(torque, rel=1e-9)
     assert abs(t.output("RtAeroFxh")) < 1e-6 * abs(torque) / m.tip_radius
+
+
+def test_tilted_rotor_in_shear_has_ccblades_hub_moments(iea_model):
+    """The once-per-revolution asymmetry: a rotor tilted 6 deg in sheared wind (12 m/s, exponent 0.14)
+    takes the shear as a tilting moment and the in-plane wind of the tilt (blades moving against it load
+    up) as a yawing moment. libfast's loads about the tower base, moved to the hub and resolved on the
+    shaft's non-rotating axes, against CCBlade's hub moments with the same blade, polars and options:
+    torque, tilt and yaw moments within 2 % (measured +0.2, -1.1 and +0.3 %). Without precone: CCBlade's
+    hub moments leave out the arm that cone gives the blades' in-plane forces (with the deck's -4 deg,
+    libfast's yaw moment is 28 % larger and CCBlade's does not move)."""
+    iea_model.precone_deg = 0.0
+    rotor, afs = ccblade_rotor(iea_model, shear_exponent=0.14)
+    peer, _ = rotor.evaluate([12.0], [7.56], [6.3], coefficients=False)
+    m = ccblade_like(iea_model)
+    m.airfoils = ccblade_polars(afs)
+    m.bem.ua_mode = 0
+    t = Turbine(m.to_text())
+    t.kinematics[2] = m.tower_base_height
+    t.set_wind_steady(12.0, m.tower_base_height + m.hub_height, 0.14)
+    omega = 7.56 * np.pi / 30
+    t.set_rotor_speed(omega)
+    t.set_blade_pitch([np.radians(6.3)] * m.num_blades)
+    t.start(0.0)
+    sector = 2 * np.pi / SECTORS / omega
+    t.set_time_step(sector)
+    t.step(0.0)
+    force, moment = np.zeros(3), np.zeros(3)
+    for _ in range(SECTORS):
+        force += [t.output(f"AeroF{c}i") / SECTORS for c in "xyz"]
+        moment += [t.output(f"AeroM{c}i") / SECTORS for c in "xyz"]
+        t.step(t.time + sector)
+    tilt = np.radians(-m.shaft_tilt_deg)  # the deck's -6 deg: the upwind end raised
+    hub = np.array([m.overhang * np.cos(tilt), 0.0, m.hub_height])  # from the tower base
+    at_hub = moment - np.cross(hub, force)
+    shaft, up = np.array([np.cos(tilt), 0.0, -np.sin(tilt)]), np.array([np.sin(tilt), 0.0, np.cos(tilt)])
+    ours = {"Q": at_hub @ shaft, "My": at_hub[1], "Mz": at_hub @ up}
+    for name, value in ours.items():
+        assert value == pytest.approx(float(np.ravel(peer[name])[0]), rel=0.02), name

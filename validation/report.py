@@ -36,6 +36,7 @@ CASE_B_DEV = HERE / "openfast_case_b.toml"
 CASE_B = ROOT / "examples" / "iea15_volturnus_case_b" / "case.toml"
 DECAY = ROOT / "examples" / "volturnus_decay" / "case.toml"
 PARKED = ROOT / "examples" / "volturnus_decay" / "parked.toml"  # the turbine parked on it, flexible
+FIXED = ROOT / "examples" / "iea15_fixed_rosco" / "case.toml"  # the turbine on a fixed tower, under ROSCO
 WINDOW = 200.0  # s: the reference's second window starts here
 EARLY = 300.0  # s: the convergence runs' time series are compared up to here
 
@@ -254,23 +255,65 @@ def section_unsteady() -> str:
     text = [
         "## Unsteady aerodynamics on and off",
         "",
-        "RtAeroFxh and RtAeroMxh (mean and std) in steady12 (t ≥ 400 s) and caseB_dev (t ≥ 200 s), with",
-        "each of libfast's unsteady models switched as named, on the flexible turbine unless named rigid;",
-        "OpenFAST ran the deck's DBEMT_Mod 2, UA_Mod 3 with flexible tower and blades.",
+        "RtAeroFxh and RtAeroMxh (mean and std) and the PtfmYaw mean in steady12 (t ≥ 400 s) and caseB_dev",
+        "(t ≥ 200 s), with each of libfast's unsteady models switched as named, on the flexible turbine unless",
+        "named rigid; OpenFAST ran the deck's DBEMT_Mod 2, UA_Mod 3 with flexible tower and blades.",
         "",
-        "| models | case | RtAeroFxh mean | Δ | std | Δ | RtAeroMxh mean | Δ | std | Δ |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| models | case | RtAeroFxh mean | Δ | std | Δ | RtAeroMxh mean | Δ | std | Δ | PtfmYaw mean | Δ |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for label, overrides in UNSTEADY.items():
         for case, extra, t0 in cases:
             ours = late(run(CASE_B_DEV, *extra, *overrides), t0)
             stats = reference(case)["stats"]
             cells = [label, case.removesuffix("_from200")]
-            for name in ("RtAeroFxh", "RtAeroMxh"):
-                for key in ("mean", "std"):
+            for name, keys in (("RtAeroFxh", ("mean", "std")), ("RtAeroMxh", ("mean", "std")), ("PtfmYaw", ("mean",))):
+                for key in keys:
                     value = float(getattr(np, key)(ours[name]))
                     cells += [fmt(value), pct(relative(value, stats[name][key]))]
             text.append("| " + " | ".join(cells) + " |")
+    return "\n".join(text)
+
+
+def locked(series: dict[str, np.ndarray], name: str, t0: float) -> complex:
+    """The once-per-revolution part of a channel: amplitude and phase against the azimuth, from t0."""
+    keep = series["Time"] >= t0
+    x, azimuth = series[name][keep], np.radians(series["Azimuth"][keep])
+    return complex(2.0 * np.mean((x - x.mean()) * np.exp(-1j * azimuth)))
+
+
+def section_once_per_revolution() -> str:
+    """Where dynamic stall's yaw offset comes from: the phase of the 1P flapwise load on a fixed tower."""
+    channels = ["Azimuth", "RootMyc1", "TwrBsMzt", "TwrBsMyt"]
+    start = ("environment.wind.speed=12", "turbines.T1.rotor_speed=7.56", "turbines.T1.pitch=6.0")
+    theirs = reference_series("fixed_steady_12")
+    t0 = reference("fixed_steady_12")["window"][0]
+    text = [
+        "## Once per revolution, fixed tower (fixed_steady_12)",
+        "",
+        "`examples/iea15_fixed_rosco` at 12 m/s (shear 0.14) from OpenFAST's initial state, 300 s, over",
+        f"t ≥ {t0:g} s: the 1P part of the flapwise root moment RootMyc1 (amplitude, and phase against the",
+        "azimuth) and the tower-base yaw and tilt moments. Three blades' 1P flap moments of amplitude A add to",
+        "a hub moment of 1.5 A turning with their phase: a lag moves tilt moment into yaw, which the mooring",
+        "then holds as a yaw offset (PtfmYaw in the table above).",
+        "",
+        "| dynamic stall | RootMyc1 1P | phase | TwrBsMzt mean | Δ | TwrBsMyt mean | Δ |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    c = locked(theirs, "RootMyc1", t0)
+    keep = theirs["Time"] >= t0
+    cells = [fmt(theirs[n][keep].mean()) for n in ("TwrBsMzt", "TwrBsMyt")]
+    text.append(
+        f"| OpenFAST (UA_Mod 3) | {fmt(abs(c))} | {np.degrees(np.angle(c)):.1f}° | {cells[0]} | | {cells[1]} | |"
+    )
+    for label, mode in (("B-L (deck)", 3), ("off", 0), ("Oye", 6)):
+        ours = run(FIXED, *start, f"turbines.T1.ua_mode={mode}", f"output.channels={channels!r}")
+        c = locked(ours, "RootMyc1", t0)
+        cells = [f"{label}", fmt(abs(c)), f"{np.degrees(np.angle(c)):.1f}°"]
+        for name in ("TwrBsMzt", "TwrBsMyt"):
+            value = float(ours[name][ours["Time"] >= t0].mean())
+            cells += [fmt(value), pct(relative(value, float(theirs[name][keep].mean())))]
+        text.append("| " + " | ".join(cells) + " |")
     return "\n".join(text)
 
 
@@ -337,7 +380,10 @@ def main() -> None:
     parser.add_argument("-o", "--output", default=str(ROOT / "docs" / "validation.md"))
     args = parser.parse_args()
     start = time.perf_counter()
-    parts = [section_case_b(), section_steady_and_decays(), section_unsteady(), section_convergence()]
+    parts = [
+        section_case_b(), section_steady_and_decays(), section_unsteady(), section_once_per_revolution(),
+        section_convergence(),
+    ]  # fmt: skip
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=ROOT)
     head = [
         "# Validation",

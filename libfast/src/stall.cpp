@@ -193,7 +193,8 @@ Coefficients DynamicStall::beddoes_leishman(StallState &s, const Angle &angle_of
     const double tan_e = std::fabs(effective.cos) > 1e-6 ? effective.sin / effective.cos : 0.0;
     const double vortex = s.tau_v > 0.0 ? s.cn_v : 0.0;
     const double cn = cn_st + cn_i + (cn_c - re.cn_fs) * (f_pp - re.sqrt_f * re.sqrt_f) + vortex;
-    const double cc = cc_st + cn_c * tan_e * (sqrt_f_pp_c - re.sqrt_f_c) + s.cn_v * alpha_e * (1.0 - s.tau_v * inv_t_vl_);
+    const double cc =
+        cc_st + cn_c * tan_e * (sqrt_f_pp_c - re.sqrt_f_c) + s.cn_v * alpha_e * (1.0 - s.tau_v * inv_t_vl_);
     const double x_cp =
         s.tau_v > 0.0 ? u.x_cp_bar * (1.0 - std::cos(kPi * std::min(s.tau_v * inv_t_vl_, 1.0))) : 0.0;
     const double cm = st.cm - 0.25 * cn_i_alpha - x_cp * vortex;
