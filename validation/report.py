@@ -302,7 +302,8 @@ def section_once_per_revolution() -> str:
     ]
     c = locked(theirs, "RootMyc1", t0)
     keep = theirs["Time"] >= t0
-    cells = [fmt(theirs[n][keep].mean()) for n in ("TwrBsMzt", "TwrBsMyt")]
+    means = {n: float(theirs[n][keep].mean()) for n in ("TwrBsMzt", "TwrBsMyt")}
+    cells = [fmt(means[n]) for n in means]
     text.append(
         f"| OpenFAST (UA_Mod 3) | {fmt(abs(c))} | {np.degrees(np.angle(c)):.1f}° | {cells[0]} | | {cells[1]} | |"
     )
@@ -312,7 +313,7 @@ def section_once_per_revolution() -> str:
         cells = [f"{label}", fmt(abs(c)), f"{np.degrees(np.angle(c)):.1f}°"]
         for name in ("TwrBsMzt", "TwrBsMyt"):
             value = float(ours[name][ours["Time"] >= t0].mean())
-            cells += [fmt(value), pct(relative(value, float(theirs[name][keep].mean())))]
+            cells += [fmt(value), pct(relative(value, means[name]))]
         text.append("| " + " | ".join(cells) + " |")
     return "\n".join(text)
 

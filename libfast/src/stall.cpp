@@ -167,7 +167,8 @@ Coefficients DynamicStall::beddoes_leishman(StallState &s, const Angle &angle_of
     const double alpha_f = cn_prime * inv_cn_alpha_ + u.alpha0;
     const Row rf = row(alpha_f);
     const double f_prime = rf.sqrt_f * rf.sqrt_f, f_prime_c = rf.sqrt_f_c * rf.sqrt_f_c;
-    const double hf = decay(0.5 * s.sigma1 * ds * inv_t_f0_), hc = decay(0.5 * ds * inv_t_f0_);
+    const double hc = decay(0.5 * ds * inv_t_f0_);  // the chordwise lag keeps T_f0
+    const double hf = s.sigma1 == 1.0 ? hc : decay(0.5 * s.sigma1 * ds * inv_t_f0_);
     s.d_f = s.d_f * hf * hf + (f_prime - s.f_prime) * hf;
     s.d_f_c = s.d_f_c * hc * hc + (f_prime_c - s.f_prime_c) * hc;
     const double f_pp = std::clamp(f_prime - s.d_f, 0.0, 1.0);
