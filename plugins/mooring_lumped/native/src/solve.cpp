@@ -107,7 +107,8 @@ double System::statics(double tolerance, int max_iterations) {
             previous = -1;
             continue;
         }
-        delta_ = solver_.solve(residual);
+        delta_ = residual;
+        envelope_.solve(delta_);
         delta_ *= std::min(1.0, 0.25 * reach / std::max(largest(delta_), 1e-300));
         double slope = 0, drag = 0;  // dE/ds along the step, and the drag's share of -slope
         for (int u = 0; u < unknown_count(); ++u) {
@@ -264,7 +265,8 @@ bool System::implicit_piece(double h, double fraction, double whole, const std::
     iterations_ = 0;
     for (;;) {
         factorize(trial_loads_, 1 - am, (1 - af) * g * h, (1 - af) * b * h * h);
-        delta_ = solver_.solve(rhs_);
+        delta_ = rhs_;
+        envelope_.solve(delta_);
         last_correction_ = bh2 * largest(delta_);
         if (last_correction_ <= tolerance_) return true;  // the evaluated state is the step's end
         ++iterations_;  // slow and still far off (a kink inside the step): split it; slow but close: go on
@@ -391,7 +393,8 @@ void System::coupled_stiffness(bool dynamic, double h, double* out) {
         } else {
             factorize(loads, 1e-12, 0.0, 1.0);
         }
-        const Eigen::MatrixXd response = solver_.solve(kfc);
+        Eigen::MatrixXd response = kfc;
+        envelope_.solve(response);
         kcc -= weight * kfc.transpose() * response;
     }
     for (int i = 0; i < 3 * nc; ++i)

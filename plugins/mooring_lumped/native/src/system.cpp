@@ -497,43 +497,38 @@ void System::add_seabed(const Vec3& x, const Vec3& v, const Vec3& q, double area
 }
 
 void System::build_pattern() {
+    // Which blocks of unknowns (u, w) the loads couple: the nodes themselves, the segments' ends, every
+    // pair of points on a winch's wire. Each row's envelope reaches back to its first coupled block.
     const int n = 3 * unknown_count();
-    std::vector<Eigen::Triplet<double>> entries;
-    for (int u = 0; u < unknown_count(); ++u)
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) entries.emplace_back(3 * u + i, 3 * u + j, 0.0);
-    for (const auto& [na, nb] : segments_) {
-        const int ua = unknown_[na], ub = unknown_[nb];
-        if (ua < 0 || ub < 0) continue;
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) {
-                entries.emplace_back(3 * ua + i, 3 * ub + j, 0.0);
-                entries.emplace_back(3 * ub + i, 3 * ua + j, 0.0);
-            }
-    }
-    for (const Winch& winch : winches_)  // the axial term couples every pair of points on a wire
+    std::vector<int> first(n);
+    for (int r = 0; r < n; ++r) first[r] = 3 * (r / 3);
+    const auto couple = [&](int ua, int ub) {
+        if (ua < 0 || ub < 0) return;
+        const int row = std::max(ua, ub), column = std::min(ua, ub);
+        for (int i = 0; i < 3; ++i) first[3 * row + i] = std::min(first[3 * row + i], 3 * column);
+    };
+    for (const auto& [na, nb] : segments_) couple(unknown_[na], unknown_[nb]);
+    for (const Winch& winch : winches_)
         for (int p : winch.path)
-            for (int q : winch.path)
-                if (p != q && unknown_[p] >= 0 && unknown_[q] >= 0)
-                    for (int i = 0; i < 3; ++i)
-                        for (int j = 0; j < 3; ++j) entries.emplace_back(3 * unknown_[p] + i, 3 * unknown_[q] + j, 0.0);
-    jacobian_.resize(n, n);
-    jacobian_.setFromTriplets(entries.begin(), entries.end());  // duplicates (two lines on a pair) sum
-    jacobian_.makeCompressed();
-    diagonal_entries_.resize(unknown_count());
-    for (int u = 0; u < unknown_count(); ++u)
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) diagonal_entries_[u][3 * i + j] = &jacobian_.coeffRef(3 * u + i, 3 * u + j);
-    upper_entries_.assign(segments_.size(), {});
-    lower_entries_.assign(segments_.size(), {});
-    for (std::size_t s = 0; s < segments_.size(); ++s) {
-        const int ua = unknown_[segments_[s].first], ub = unknown_[segments_[s].second];
-        if (ua < 0 || ub < 0) continue;
+            for (int q : winch.path) couple(unknown_[p], unknown_[q]);
+    envelope_.set_pattern(first);
+    // Where each block's entries go: the lower triangle's into the envelope, the upper's (the same
+    // numbers, J being symmetric) into a sink, so that the assembly need not tell them apart.
+    const auto block = [&](int ua, int ub) {
+        std::array<double*, 9> out{};
         for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j) {
-                upper_entries_[s][3 * i + j] = &jacobian_.coeffRef(3 * ua + i, 3 * ub + j);
-                lower_entries_[s][3 * i + j] = &jacobian_.coeffRef(3 * ub + i, 3 * ua + j);
+                const int r = 3 * ua + i, c = 3 * ub + j;
+                out[3 * i + j] = r >= c ? &envelope_.at(r, c) : &upper_sink_;
             }
+        return out;
+    };
+    diagonal_entries_.resize(unknown_count());
+    for (int u = 0; u < unknown_count(); ++u) diagonal_entries_[u] = block(u, u);
+    segment_entries_.assign(segments_.size(), {});
+    for (std::size_t s = 0; s < segments_.size(); ++s) {  // a segment's block is symmetric: the lower one
+        const int ua = unknown_[segments_[s].first], ub = unknown_[segments_[s].second];
+        if (ua >= 0 && ub >= 0) segment_entries_[s] = block(std::max(ua, ub), std::min(ua, ub));
     }
     winch_entries_.assign(winches_.size(), {});
     for (std::size_t w = 0; w < winches_.size(); ++w) {
@@ -542,13 +537,9 @@ void System::build_pattern() {
         for (std::size_t a = 0; a < path.size(); ++a)
             for (std::size_t b = 0; b < path.size(); ++b) {
                 const int ua = unknown_[path[a]], ub = unknown_[path[b]];
-                if (ua < 0 || ub < 0) continue;
-                for (int i = 0; i < 3; ++i)
-                    for (int j = 0; j < 3; ++j)
-                        winch_entries_[w][a * path.size() + b][3 * i + j] = &jacobian_.coeffRef(3 * ua + i, 3 * ub + j);
+                if (ua >= 0 && ub >= 0) winch_entries_[w][a * path.size() + b] = block(ua, ub);
             }
     }
-    if (n > 0) solver_.analyzePattern(jacobian_);
 }
 
 Mat3 System::winch_block(const Loads& loads, std::size_t w, std::size_t a, std::size_t b, double damping_weight,
@@ -571,7 +562,7 @@ Mat3 System::winch_block(const Loads& loads, std::size_t w, std::size_t a, std::
 
 void System::factorize(const Loads& loads, double mass_weight, double damping_weight, double stiffness_weight,
                        bool taut) {
-    std::fill(jacobian_.valuePtr(), jacobian_.valuePtr() + jacobian_.nonZeros(), 0.0);
+    envelope_.zero();
     for (int u = 0; u < unknown_count(); ++u) {
         const int n = unknown_nodes_[u];
         const Mat3 block =
@@ -587,10 +578,7 @@ void System::factorize(const Loads& loads, double mass_weight, double damping_we
             for (int j = 0; j < 3; ++j) {
                 if (ua >= 0) *diagonal_entries_[ua][3 * i + j] += block(i, j);
                 if (ub >= 0) *diagonal_entries_[ub][3 * i + j] += block(i, j);
-                if (ua >= 0 && ub >= 0) {
-                    *upper_entries_[s][3 * i + j] -= block(i, j);
-                    *lower_entries_[s][3 * i + j] -= block(i, j);
-                }
+                if (ua >= 0 && ub >= 0) *segment_entries_[s][3 * i + j] -= block(i, j);
             }
     }
     for (std::size_t w = 0; w < winches_.size(); ++w) {
@@ -604,8 +592,7 @@ void System::factorize(const Loads& loads, double mass_weight, double damping_we
                     for (int j = 0; j < 3; ++j) *entry[3 * i + j] += block(i, j);
             }
     }
-    solver_.factorize(jacobian_);
-    if (solver_.info() != Eigen::Success) throw std::runtime_error("the iteration matrix is singular");
+    if (!envelope_.factorize()) throw std::runtime_error("the iteration matrix is singular");
 }
 
 }  // namespace lumped

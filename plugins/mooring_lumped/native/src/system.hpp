@@ -3,12 +3,11 @@
 
 #include <array>
 #include <Eigen/Dense>
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "envelope.hpp"
 #include "lumped.h"
 
 namespace lumped {
@@ -178,11 +177,11 @@ private:
     double am_ = 0, af_ = 0, gamma_ = 0, beta_ = 0;
     int iterations_ = 0;
 
-    Eigen::SparseMatrix<double> jacobian_;
+    EnvelopeLdlt envelope_;  // the iteration matrix J, then its factors
+    double upper_sink_ = 0;  // where J's upper triangle is assembled to, unread
     std::vector<std::array<double*, 9>> diagonal_entries_;  // per unknown
-    std::vector<std::array<double*, 9>> upper_entries_, lower_entries_;  // per segment joining two unknowns
+    std::vector<std::array<double*, 9>> segment_entries_;  // per segment joining two unknowns
     std::vector<std::vector<std::array<double*, 9>>> winch_entries_;     // per winch, per pair of path points
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> solver_;
     Eigen::VectorXd rhs_, delta_;
 };
 
