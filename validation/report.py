@@ -284,7 +284,7 @@ def locked(series: dict[str, np.ndarray], name: str, t0: float) -> complex:
 
 def section_once_per_revolution() -> str:
     """Where dynamic stall's yaw offset comes from: the phase of the 1P flapwise load on a fixed tower."""
-    channels = ["Azimuth", "RootMyc1", "TwrBsMzt", "TwrBsMyt"]
+    channels = ["Azimuth", "RootMyc1", "OoPDefl1", "TwrBsMzt", "TwrBsMyt"]
     start = ("environment.wind.speed=12", "turbines.T1.rotor_speed=7.56", "turbines.T1.pitch=6.0")
     theirs = reference_series("fixed_steady_12")
     t0 = reference("fixed_steady_12")["window"][0]
@@ -292,25 +292,37 @@ def section_once_per_revolution() -> str:
         "## Once per revolution, fixed tower (fixed_steady_12)",
         "",
         "`examples/iea15_fixed_rosco` at 12 m/s (shear 0.14) from OpenFAST's initial state, 300 s, over",
-        f"t ≥ {t0:g} s: the 1P part of the flapwise root moment RootMyc1 (amplitude, and phase against the",
-        "azimuth) and the tower-base yaw and tilt moments. Three blades' 1P flap moments of amplitude A add to",
-        "a hub moment of 1.5 A turning with their phase: a lag moves tilt moment into yaw, which the mooring",
-        "then holds as a yaw offset (PtfmYaw in the table above).",
+        f"t ≥ {t0:g} s: the 1P part (amplitude, and phase against the azimuth) of the flapwise root moment",
+        "RootMyc1 and of the tip's out-of-plane deflection OoPDefl1, and the tower-base yaw and tilt moments.",
+        "Three blades' 1P flap moments of amplitude A add to a hub moment of 1.5 A turning with their phase:",
+        "a lag moves tilt moment into yaw, which the mooring then holds as a yaw offset (PtfmYaw in the table",
+        "above). The phase is the blades' aeroelastic response's as much as the aerodynamics': rigid blades",
+        "move it by some 25°, and the tip deflection lags OpenFAST's by about 3° even without dynamic stall.",
         "",
-        "| dynamic stall | RootMyc1 1P | phase | TwrBsMzt mean | Δ | TwrBsMyt mean | Δ |",
-        "|---|---|---|---|---|---|---|",
+        "| variant | RootMyc1 1P | phase | OoPDefl1 1P | phase | TwrBsMzt mean | Δ | TwrBsMyt mean | Δ |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
-    c = locked(theirs, "RootMyc1", t0)
     keep = theirs["Time"] >= t0
     means = {n: float(theirs[n][keep].mean()) for n in ("TwrBsMzt", "TwrBsMyt")}
-    cells = [fmt(means[n]) for n in means]
-    text.append(
-        f"| OpenFAST (UA_Mod 3) | {fmt(abs(c))} | {np.degrees(np.angle(c)):.1f}° | {cells[0]} | | {cells[1]} | |"
+
+    def harmonics(series: dict[str, np.ndarray]) -> list[str]:
+        cells = []
+        for name, digits in (("RootMyc1", 0), ("OoPDefl1", 3)):
+            c = locked(series, name, t0)
+            cells += [f"{abs(c):.{digits}f}", f"{np.degrees(np.angle(c)):.1f}°" if c else "–"]
+        return cells
+
+    cells = ["OpenFAST (UA_Mod 3)", *harmonics(theirs), fmt(means["TwrBsMzt"]), "", fmt(means["TwrBsMyt"]), ""]
+    text.append("| " + " | ".join(cells) + " |")
+    variants = (
+        ("B-L (deck)", ("turbines.T1.ua_mode=3",)),
+        ("dynamic stall off", ("turbines.T1.ua_mode=0",)),
+        ("Oye", ("turbines.T1.ua_mode=6",)),
+        ("B-L, rigid blades", ("turbines.T1.ua_mode=3", "turbines.T1.blade_flexible=false")),
     )
-    for label, mode in (("B-L (deck)", 3), ("off", 0), ("Oye", 6)):
-        ours = run(FIXED, *start, f"turbines.T1.ua_mode={mode}", f"output.channels={channels!r}")
-        c = locked(ours, "RootMyc1", t0)
-        cells = [f"{label}", fmt(abs(c)), f"{np.degrees(np.angle(c)):.1f}°"]
+    for label, switches in variants:
+        ours = run(FIXED, *start, *switches, f"output.channels={channels!r}")
+        cells = [label, *harmonics(ours)]
         for name in ("TwrBsMzt", "TwrBsMyt"):
             value = float(ours[name][ours["Time"] >= t0].mean())
             cells += [fmt(value), pct(relative(value, means[name]))]
