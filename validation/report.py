@@ -283,11 +283,32 @@ def locked(series: dict[str, np.ndarray], name: str, t0: float) -> complex:
 
 
 def section_once_per_revolution() -> str:
-    """Where dynamic stall's yaw offset comes from: the phase of the 1P flapwise load on a fixed tower."""
+    """Where the yaw offset comes from: the phase of the 1P flapwise load and tip deflection on a fixed tower."""
     channels = ["Azimuth", "RootMyc1", "OoPDefl1", "TwrBsMzt", "TwrBsMyt"]
     start = ("environment.wind.speed=12", "turbines.T1.rotor_speed=7.56", "turbines.T1.pitch=6.0")
     theirs = reference_series("fixed_steady_12")
     t0 = reference("fixed_steady_12")["window"][0]
+    keep = theirs["Time"] >= t0
+    means = {n: float(theirs[n][keep].mean()) for n in ("TwrBsMzt", "TwrBsMyt")}
+    variants = {
+        "OpenFAST (UA_Mod 3)": theirs,
+        **{
+            label: run(FIXED, *start, *switches, f"output.channels={channels!r}")
+            for label, switches in (
+                ("B-L (deck)", ("turbines.T1.ua_mode=3",)),
+                ("dynamic stall off", ("turbines.T1.ua_mode=0",)),
+                ("Oye", ("turbines.T1.ua_mode=6",)),
+                ("B-L, rigid blades", ("turbines.T1.ua_mode=3", "turbines.T1.blade_flexible=false")),
+            )
+        },
+    }
+    phase = {
+        (label, name): float(np.degrees(np.angle(locked(series, name, t0))))
+        for label, series in variants.items()
+        for name in ("RootMyc1", "OoPDefl1")
+    }
+    rigid_shift = phase["B-L, rigid blades", "RootMyc1"] - phase["B-L (deck)", "RootMyc1"]
+    tip_lag = phase["OpenFAST (UA_Mod 3)", "OoPDefl1"] - phase["dynamic stall off", "OoPDefl1"]
     text = [
         "## Once per revolution, fixed tower (fixed_steady_12)",
         "",
@@ -297,35 +318,21 @@ def section_once_per_revolution() -> str:
         "Three blades' 1P flap moments of amplitude A add to a hub moment of 1.5 A turning with their phase:",
         "a lag moves tilt moment into yaw, which the mooring then holds as a yaw offset (PtfmYaw in the table",
         "above). The phase is the blades' aeroelastic response's as much as the aerodynamics': rigid blades",
-        "move it by some 25°, and the tip deflection lags OpenFAST's by about 3° even without dynamic stall.",
+        f"move it by {rigid_shift:+.1f}°, and with dynamic stall off the tip deflection lags OpenFAST's by"
+        f" {tip_lag:.1f}°.",
         "",
         "| variant | RootMyc1 1P | phase | OoPDefl1 1P | phase | TwrBsMzt mean | Δ | TwrBsMyt mean | Δ |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
-    keep = theirs["Time"] >= t0
-    means = {n: float(theirs[n][keep].mean()) for n in ("TwrBsMzt", "TwrBsMyt")}
-
-    def harmonics(series: dict[str, np.ndarray]) -> list[str]:
-        cells = []
+    for label, series in variants.items():
+        cells = [label]
         for name, digits in (("RootMyc1", 0), ("OoPDefl1", 3)):
             c = locked(series, name, t0)
-            cells += [f"{abs(c):.{digits}f}", f"{np.degrees(np.angle(c)):.1f}°" if c else "–"]
-        return cells
-
-    cells = ["OpenFAST (UA_Mod 3)", *harmonics(theirs), fmt(means["TwrBsMzt"]), "", fmt(means["TwrBsMyt"]), ""]
-    text.append("| " + " | ".join(cells) + " |")
-    variants = (
-        ("B-L (deck)", ("turbines.T1.ua_mode=3",)),
-        ("dynamic stall off", ("turbines.T1.ua_mode=0",)),
-        ("Oye", ("turbines.T1.ua_mode=6",)),
-        ("B-L, rigid blades", ("turbines.T1.ua_mode=3", "turbines.T1.blade_flexible=false")),
-    )
-    for label, switches in variants:
-        ours = run(FIXED, *start, *switches, f"output.channels={channels!r}")
-        cells = [label, *harmonics(ours)]
+            cells += [f"{abs(c):.{digits}f}", f"{phase[label, name]:.1f}°" if c else "–"]
         for name in ("TwrBsMzt", "TwrBsMyt"):
-            value = float(ours[name][ours["Time"] >= t0].mean())
-            cells += [fmt(value), pct(relative(value, means[name]))]
+            value = float(series[name][series["Time"] >= t0].mean())
+            ours = series is not theirs
+            cells += [fmt(value), pct(relative(value, means[name])) if ours else ""]
         text.append("| " + " | ".join(cells) + " |")
     return "\n".join(text)
 
