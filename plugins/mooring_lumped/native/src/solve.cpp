@@ -263,7 +263,18 @@ bool System::implicit_piece(double h, double fraction, double whole, const std::
     double magnitude = 0, trial_magnitude = 0;
     double energy = potential(x, trial_loads_, magnitude);
     iterations_ = 0;
+    bool full_step = false;  // the last correction was taken whole: J at its start is J here, nearly
     for (;;) {
+        if (full_step) {
+            // Converged already by the last iterate's J? Near the root the correction it gives is the
+            // current J's within a few per cent (0.9-1.07 of it below 1e-5 m, the UMaineSemi's lines in
+            // Case B), so half the tolerance on it spares the factorization that would only confirm
+            // convergence, a third of them; a kink the last correction crossed shows as a halving.
+            delta_ = rhs_;
+            envelope_.solve(delta_);
+            last_correction_ = bh2 * largest(delta_);
+            if (last_correction_ <= 0.5 * tolerance_) return true;
+        }
         factorize(trial_loads_, 1 - am, (1 - af) * g * h, (1 - af) * b * h * h);
         delta_ = rhs_;
         envelope_.solve(delta_);
@@ -297,6 +308,7 @@ bool System::implicit_piece(double h, double fraction, double whole, const std::
             const double rounding = kRounding * (1 - af) * std::max(magnitude, trial_magnitude);
             if (change <= kArmijo * step * slope + rounding) {  // a non-finite trial fails it
                 energy = e, magnitude = trial_magnitude;
+                full_step = halving == 0;
                 break;
             }
             for (int u = 0; u < unknown_count(); ++u) a[unknown_nodes_[u]] += step * delta_.segment<3>(3 * u);
