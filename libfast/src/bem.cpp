@@ -12,10 +12,16 @@ struct Residual {
     double value, a, ap;
 };
 
-// Prandtl's loss factor; 1 to double precision once the exponent passes 40.
+// Prandtl's loss factor (2 / pi) acos(e^-x); 1 to double precision once x passes 40. Beyond x = 4.6
+// (e^-x < 0.01: most of the span) acos(y) = pi / 2 - asin(y) by asin's series to y^9, whose next
+// term is below 1e-19: the library's acos was a tenth of a residual's cost.
 double prandtl(double c, double sphi) {
     const double x = c / std::fabs(sphi);
-    return x > 40.0 ? 1.0 : 2.0 / kPi * std::acos(std::exp(-x));
+    if (x > 40.0) return 1.0;
+    const double y = std::exp(-x);
+    if (y > 0.01) return 2.0 / kPi * std::acos(y);
+    const double y2 = y * y;
+    return 1.0 - 2.0 / kPi * y * (1.0 + y2 * (1.0 / 6.0 + y2 * (3.0 / 40.0 + y2 * (5.0 / 112.0 + y2 * 35.0 / 1152.0))));
 }
 
 // Ning's residual at inflow angle phi, with the induction factors it implies.
