@@ -14,7 +14,7 @@ struct Residual {
 
 // Prandtl's loss factor (2 / pi) acos(e^-x); 1 to double precision once x passes 40. Beyond x = 4.6
 // (e^-x < 0.01: most of the span) acos(y) = pi / 2 - asin(y) by asin's series to y^9, whose next
-// term is below 1e-19: the library's acos was a tenth of a residual's cost.
+// term is below 1e-19: the library's acos was a sixth of a residual's cost (callgrind).
 double prandtl(double c, double sphi) {
     const double x = c / std::fabs(sphi);
     if (x > 40.0) return 1.0;
