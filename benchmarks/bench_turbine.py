@@ -80,12 +80,14 @@ def main() -> None:
               f"({rigid / flex:.2f} x the cost)")  # fmt: skip
     for host_dt in (0.02, 0.2):
         rate = steps_per_second(model, args.seconds, host_dt)
-        print(f"lf_step every {host_dt:4.2f} s: {rate:8.0f} turbine steps/s of 0.02 s ({rate * 0.02:6.0f} x real time)")
+        rate_line = f"{rate:8.0f} turbine steps/s of 0.02 s ({rate * 0.02:6.0f} x real time)"
+        print(f"lf_step every {host_dt:4.2f} s, rigid: {rate_line}")
     case = orcawind.load_case(EXAMPLE, [f"simulation.tmax={args.seconds}"])
     start = time.perf_counter()
     orcawind.simulate(case)
     wall = time.perf_counter() - start
-    print(f"orcawind.simulate (host every 0.2 s, all channels): {args.seconds / wall:6.0f} simulated s per wall s")
+    label = "orcawind.simulate of examples/iea15_fixed_rosco (host every 0.2 s, the deck's flexible tower and blades)"
+    print(f"{label}: {args.seconds / wall:6.0f} simulated s per wall s")
     print(f"peak memory {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB (whole process)")
 
 
