@@ -175,6 +175,7 @@ def section_case_b() -> str:
         s0 = base[name].std()
         cells = [f"{fmt(o[name].std())} | {pct(relative(o[name].std(), s0))}" for o in others]
         text.append(f"| {name} | {fmt(s0)} | " + " | ".join(cells) + " |")
+    text += ["", *neighbours_against_openfast([base, *others], stats)]
     rigid = late(runs["rigid"], WINDOW)
     text += [
         "",
@@ -187,6 +188,31 @@ def section_case_b() -> str:
         comparison_table(rigid, stats, [*CHANNELS, "TwrBsFxt", "TwrBsMyt", "RtAeroMxh"], targeted=False),
     ]
     return "\n".join(text)
+
+
+def neighbours_against_openfast(runs: list[dict[str, np.ndarray]], stats: dict) -> list[str]:
+    """Each target over the neighbouring runs: which misses are the model's and which one trajectory's."""
+    rows = ["| channel | mean Δ | std Δ | max Δ |", "|---|---|---|---|"]
+    counts = {"every": 0, "some": 0, "none": 0}
+    for name in CHANNELS:
+        ref, cells = stats[name], [name]
+        for key in TARGET:
+            values = [float(getattr(np, key)(r[name])) for r in runs]
+            met = sum(abs(relative(v, ref[key])) <= TARGET[key] for v in values)
+            counts["every" if met == len(runs) else "some" if met else "none"] += 1
+            if key == "std" or abs(ref[key]) > ref["std"]:  # as comparison_table: near zero, in units
+                lo, hi = (pct(f(relative(v, ref[key]) for v in values)) for f in (min, max))
+            else:
+                lo, hi = (f"{f(v - ref[key] for v in values):+.3g}" for f in (min, max))
+            cells.append(f"{lo} to {hi} ({met}/{len(runs)})")
+        rows.append("| " + " | ".join(cells) + " |")
+    return [
+        f"Against OpenFAST, the {len(runs)} runs above: the range of Δ, and in how many of them each target is met."
+        f" {counts['every']} of the {3 * len(CHANNELS)} targets are met in every run, {counts['some']} in some"
+        f" and {counts['none']} in none: a target met in some runs only is within what one trajectory decides.",
+        "",
+        *rows,
+    ]
 
 
 def section_steady_and_decays() -> str:
