@@ -103,16 +103,25 @@ def pct(x: float) -> str:
     return f"{100 * x:+.1f} %"
 
 
+def meets(value: float, ref: dict, key: str) -> bool:
+    """The issue's target on statistic `key` (mean, std, max) against OpenFAST's `ref` statistics."""
+    return abs(relative(value, ref[key])) <= TARGET[key]
+
+
+def in_units(ref: dict, key: str) -> bool:
+    """A value near zero (within a std of it) makes a relative difference meaningless: say it in units."""
+    return key != "std" and abs(ref[key]) <= ref["std"]
+
+
 def comparison_table(ours: dict[str, np.ndarray], stats: dict, channels: list[str], targeted: bool) -> str:
     rows = ["| channel | mean | OpenFAST | Δ | std | OpenFAST | Δ | max | OpenFAST | Δ |", "|---" * 10 + "|"]
     for name in channels:
         x, ref = ours[name], stats[name]
         cells = [name]
-        for key, value in (("mean", x.mean()), ("std", x.std()), ("max", x.max())):
-            d = relative(value, ref[key])
-            flag = " ✗" if targeted and not abs(d) <= TARGET[key] else ""
-            # a value near zero (within a std of it) makes a relative difference meaningless: say it in units
-            shown = pct(d) if key == "std" or abs(ref[key]) > ref["std"] else f"{value - ref[key]:+.3g}"
+        for key in TARGET:
+            value = float(getattr(np, key)(x))
+            flag = " ✗" if targeted and not meets(value, ref, key) else ""
+            shown = f"{value - ref[key]:+.3g}" if in_units(ref, key) else pct(relative(value, ref[key]))
             cells += [fmt(value), fmt(ref[key]), shown + flag]
         rows.append("| " + " | ".join(cells) + " |")
     return "\n".join(rows)
@@ -129,11 +138,7 @@ def section_case_b() -> str:
         "rigid": run(CASE_B_DEV, *RIGID),
     }
     ours = late(runs["default"], WINDOW)
-    met = sum(
-        abs(relative(float(getattr(np, "max" if k == "max" else k)(ours[c])), stats[c][k])) <= TARGET[k]
-        for c in CHANNELS
-        for k in TARGET
-    )
+    met = sum(meets(float(getattr(np, k)(ours[c])), stats[c], k) for c in CHANNELS for k in TARGET)
     text = [
         "## Case B against OpenFAST (caseB_dev)",
         "",
@@ -198,12 +203,12 @@ def neighbours_against_openfast(runs: list[dict[str, np.ndarray]], stats: dict) 
         ref, cells = stats[name], [name]
         for key in TARGET:
             values = [float(getattr(np, key)(r[name])) for r in runs]
-            met = sum(abs(relative(v, ref[key])) <= TARGET[key] for v in values)
+            met = sum(meets(v, ref, key) for v in values)
             counts["every" if met == len(runs) else "some" if met else "none"] += 1
-            if key == "std" or abs(ref[key]) > ref["std"]:  # as comparison_table: near zero, in units
-                lo, hi = (pct(f(relative(v, ref[key]) for v in values)) for f in (min, max))
-            else:
+            if in_units(ref, key):
                 lo, hi = (f"{f(v - ref[key] for v in values):+.3g}" for f in (min, max))
+            else:
+                lo, hi = (pct(f(relative(v, ref[key]) for v in values)) for f in (min, max))
             cells.append(f"{lo} to {hi} ({met}/{len(runs)})")
         rows.append("| " + " | ".join(cells) + " |")
     return [
