@@ -5,11 +5,16 @@ import os
 import tempfile
 from pathlib import Path
 
-import numpy as np
-import pytest
+# numpy's BLAS on one thread, as the benchmarks and validation/report.py run it: the coupled runs here are
+# then the report's own (on more threads each is a neighbouring run: docs/validation.md, "How much the
+# statistics move"), and pytest's workers do not share a core with idle BLAS threads.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from orcawind.io.data import rosco_deck
-from orcawind.io.openfast import read_turbine_model
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from orcawind.io.data import rosco_deck  # noqa: E402
+from orcawind.io.openfast import read_turbine_model  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 REFERENCE = ROOT.parent / "shared" / "reference" / "openfast"
