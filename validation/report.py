@@ -1,12 +1,13 @@
 """Writes docs/validation.md: orcawind against the OpenFAST references in ../shared/reference and
 against itself at smaller steps. Every figure in that page comes from this script.
 
-    python validation/report.py [-o docs/validation.md]      # about 3 minutes on one core
+    python validation/report.py [-o docs/validation.md]      # 15-20 minutes on one core
 
 Sections: the coupled Case B with OpenFAST's own wind box and wave record (statistics over t >= 200 s,
 the reference's window); the same run with the paper's coupling options and with a perturbation of the
 order of the solver's tolerance (how far statistics move when nothing physical changes); steady wind
-and free decays against OpenFAST; the host-step convergence of Case B.
+and free decays against OpenFAST; the unsteady-aerodynamics models on and off; the once-per-revolution
+loads on a fixed tower at 8, 12 and 18 m/s; the host-step convergence of Case B.
 """
 
 from __future__ import annotations
@@ -313,58 +314,67 @@ def locked(series: dict[str, np.ndarray], name: str, t0: float) -> complex:
     return complex(2.0 * np.mean((x - x.mean()) * np.exp(-1j * azimuth)))
 
 
+# The fixed-tower references: wind speed (m/s) -> the deck's initial rotor speed (rpm) and pitch (deg) they ran from
+FIXED_SPEEDS = {8: (5.75, 0.0), 12: (7.56, 6.0), 18: (7.56, 14.5)}
+
+
 def section_once_per_revolution() -> str:
-    """Where the yaw offset comes from: the phase of the 1P flapwise load and tip deflection on a fixed tower."""
+    """Where the yaw offset comes from: the phase of the 1P flapwise load and tip deflection on a fixed tower,
+    at the three speeds of the references."""
     channels = ["Azimuth", "RootMyc1", "OoPDefl1", "TwrBsMzt", "TwrBsMyt"]
-    start = ("environment.wind.speed=12", "turbines.T1.rotor_speed=7.56", "turbines.T1.pitch=6.0")
-    theirs = reference_series("fixed_steady_12")
-    t0 = reference("fixed_steady_12")["window"][0]
-    keep = theirs["Time"] >= t0
-    means = {n: float(theirs[n][keep].mean()) for n in ("TwrBsMzt", "TwrBsMyt")}
-    variants = {
-        "OpenFAST (UA_Mod 3)": theirs,
-        **{
-            label: run(FIXED, *start, *switches, f"output.channels={channels!r}")
-            for label, switches in (
-                ("B-L (deck)", ("turbines.T1.ua_mode=3",)),
-                ("dynamic stall off", ("turbines.T1.ua_mode=0",)),
-                ("Oye", ("turbines.T1.ua_mode=6",)),
-                ("B-L, rigid blades", ("turbines.T1.ua_mode=3", "turbines.T1.blade_flexible=false")),
-            )
-        },
-    }
-    phase = {
-        (label, name): float(np.degrees(np.angle(locked(series, name, t0))))
-        for label, series in variants.items()
-        for name in ("RootMyc1", "OoPDefl1")
-    }
-    rigid_shift = phase["B-L, rigid blades", "RootMyc1"] - phase["B-L (deck)", "RootMyc1"]
-    tip_lag = phase["OpenFAST (UA_Mod 3)", "OoPDefl1"] - phase["dynamic stall off", "OoPDefl1"]
     text = [
-        "## Once per revolution, fixed tower (fixed_steady_12)",
+        "## Once per revolution, fixed tower (fixed_steady_8, 12, 18)",
         "",
-        "`examples/iea15_fixed_rosco` at 12 m/s (shear 0.14) from OpenFAST's initial state, 300 s, over",
-        f"t ≥ {t0:g} s: the 1P part (amplitude, and phase against the azimuth) of the flapwise root moment",
-        "RootMyc1 and of the tip's out-of-plane deflection OoPDefl1, and the tower-base yaw and tilt moments.",
-        "Three blades' 1P flap moments of amplitude A add to a hub moment of 1.5 A turning with their phase:",
-        "a lag moves tilt moment into yaw, which the mooring then holds as a yaw offset (PtfmYaw in the table",
-        "above). The phase is the blades' aeroelastic response's as much as the aerodynamics': rigid blades",
-        f"move it by {rigid_shift:+.1f}°, and with dynamic stall off the tip deflection lags OpenFAST's by"
-        f" {tip_lag:.1f}°.",
+        "`examples/iea15_fixed_rosco` in steady wind (shear 0.14) from OpenFAST's initial state, 300 s at the",
+        "reference's 0.01 s, over t ≥ 200 s: the 1P part (amplitude, and phase against the azimuth) of the",
+        "flapwise root moment RootMyc1 and of the tip's out-of-plane deflection OoPDefl1, and the tower-base yaw",
+        "and tilt moments. Three blades' 1P flap moments of amplitude A add to a hub moment of 1.5 A turning with",
+        "their phase: a lag moves tilt moment into yaw, which the mooring then holds as a yaw offset (PtfmYaw in",
+        "the table above).",
         "",
-        "| variant | RootMyc1 1P | phase | OoPDefl1 1P | phase | TwrBsMzt mean | Δ | TwrBsMyt mean | Δ |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| wind | variant | RootMyc1 1P | phase | OoPDefl1 1P | phase | TwrBsMzt mean | Δ | TwrBsMyt mean | Δ |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for label, series in variants.items():
-        cells = [label]
-        for name, digits in (("RootMyc1", 0), ("OoPDefl1", 3)):
-            c = locked(series, name, t0)
-            cells += [f"{abs(c):.{digits}f}", f"{phase[label, name]:.1f}°" if c else "–"]
-        for name in ("TwrBsMzt", "TwrBsMyt"):
-            value = float(series[name][series["Time"] >= t0].mean())
-            ours = series is not theirs
-            cells += [fmt(value), pct(relative(value, means[name])) if ours else ""]
-        text.append("| " + " | ".join(cells) + " |")
+    phases, yaw = {}, {}
+    for speed, (rpm, pitch) in FIXED_SPEEDS.items():
+        case = f"fixed_steady_{speed}"
+        theirs, t0 = reference_series(case), reference(case)["window"][0]
+        start = (
+            f"environment.wind.speed={speed}", f"turbines.T1.rotor_speed={rpm}", f"turbines.T1.pitch={pitch}",
+            "simulation.dt_turbine=0.01", f"output.channels={channels!r}",
+        )  # fmt: skip
+        switches = {"B-L (deck)": ("turbines.T1.ua_mode=3",), "dynamic stall off": ("turbines.T1.ua_mode=0",)}
+        if speed == 12:
+            switches["Oye"] = ("turbines.T1.ua_mode=6",)
+            switches["B-L, rigid blades"] = ("turbines.T1.ua_mode=3", "turbines.T1.blade_flexible=false")
+        variants = {"OpenFAST (UA_Mod 3)": theirs, **{k: run(FIXED, *start, *v) for k, v in switches.items()}}
+        means = {n: float(theirs[n][theirs["Time"] >= t0].mean()) for n in ("TwrBsMzt", "TwrBsMyt")}
+        for label, series in variants.items():
+            cells = [f"{speed} m/s", label]
+            for name, digits in (("RootMyc1", 0), ("OoPDefl1", 3)):
+                c = locked(series, name, t0)
+                phases[speed, label, name] = float(np.degrees(np.angle(c)))
+                cells += [f"{abs(c):.{digits}f}", f"{phases[speed, label, name]:.1f}°" if c else "–"]
+            for name in ("TwrBsMzt", "TwrBsMyt"):
+                value = float(series[name][series["Time"] >= t0].mean())
+                cells += [fmt(value), pct(relative(value, means[name])) if series is not theirs else ""]
+            yaw[speed, label] = relative(float(series["TwrBsMzt"][series["Time"] >= t0].mean()), means["TwrBsMzt"])
+            text.append("| " + " | ".join(cells) + " |")
+    lag = {s: phases[s, "OpenFAST (UA_Mod 3)", "RootMyc1"] - phases[s, "B-L (deck)", "RootMyc1"] for s in FIXED_SPEEDS}
+    rigid = phases[12, "B-L, rigid blades", "RootMyc1"] - phases[12, "B-L (deck)", "RootMyc1"]
+    speeds = ", ".join(f"{s}" for s in FIXED_SPEEDS)
+    text += [
+        "",
+        f"At {speeds} m/s the deck's models' flap moment lags OpenFAST's by "
+        + ", ".join(f"{lag[s]:.1f}°" for s in FIXED_SPEEDS)
+        + " and their tower-base yaw moment differs from OpenFAST's by "
+        + ", ".join(pct(yaw[s, "B-L (deck)"]) for s in FIXED_SPEEDS)
+        + "; with dynamic stall off by "
+        + ", ".join(pct(yaw[s, "dynamic stall off"]) for s in FIXED_SPEEDS)
+        + ". The induction is highest at 8 and 12 m/s and small at 18 m/s, where the pitched blades run at",
+        "small angles of attack. The phase is the blades' aeroelastic response's as much as the aerodynamics':",
+        f"rigid blades move it by {rigid:+.1f}° at 12 m/s.",
+    ]
     return "\n".join(text)
 
 
