@@ -357,8 +357,9 @@ def section_once_per_revolution() -> str:
                 cells += [f"{abs(c):.{digits}f}", f"{phases[speed, label, name]:.1f}°" if c else "–"]
             for name in ("TwrBsMzt", "TwrBsMyt"):
                 value = float(series[name][series["Time"] >= t0].mean())
+                if name == "TwrBsMzt":
+                    yaw[speed, label] = relative(value, means[name])
                 cells += [fmt(value), pct(relative(value, means[name])) if series is not theirs else ""]
-            yaw[speed, label] = relative(float(series["TwrBsMzt"][series["Time"] >= t0].mean()), means["TwrBsMzt"])
             text.append("| " + " | ".join(cells) + " |")
     lag = {s: phases[s, "OpenFAST (UA_Mod 3)", "RootMyc1"] - phases[s, "B-L (deck)", "RootMyc1"] for s in FIXED_SPEEDS}
     rigid = phases[12, "B-L, rigid blades", "RootMyc1"] - phases[12, "B-L (deck)", "RootMyc1"]
@@ -445,7 +446,8 @@ def main() -> None:
         section_case_b(), section_steady_and_decays(), section_unsteady(), section_once_per_revolution(),
         section_convergence(),
     ]  # fmt: skip
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=ROOT)
+    # the commit checked out, "-dirty" when the working tree (which the report ran) differs from it
+    commit = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True, cwd=ROOT)
     head = [
         "# Validation",
         "",
