@@ -7,3 +7,4 @@ add_subdirectory(libfast)
 add_subdirectory(libfast/fmu)  # the FMI 3.0 co-simulation shim (orcawind export-fmu)
 add_subdirectory(libhost)
 add_subdirectory(plugins/mooring_lumped/native)
+add_subdirectory(plugins/hydro_cummins/native)  # the Cummins trial loads as a libhost kernel

@@ -1,6 +1,6 @@
 # libhost: the host's native kernel (free rigid bodies, generalized-alpha); builds alone or from the root.
 cmake_minimum_required(VERSION 3.18)
-project(libhost VERSION 0.3.0 LANGUAGES CXX)
+project(libhost VERSION 0.4.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -51,6 +51,7 @@ class BodyGroup:
     free: range  # indices into Simulation._free
     prescribed: list[Body]
     backends: list[Backend]
+    python: list[Backend] | None = None  # those whose trial loads come from Python (the rest: native kernels)
 
 
 class Observer(Protocol):
@@ -70,7 +71,8 @@ class Simulation:
        their state at t_{n+1}); its loads (sub-step mean or terminal) are then held over the step;
     2. the free bodies advance to t_{n+1} (generalized-alpha or RK4), hydrodynamics evaluated at
        the trial states inside the step, each group that nothing couples to another by itself
-       (orcawind.topology);
+       (orcawind.topology); backends with a native kernel (native_kernels) give their trial loads
+       inside libhost, the others through a Python callback;
     3. the body backends (hydro, ...) commit t_{n+1}."""
 
     def __init__(self, case: Case):
@@ -156,7 +158,32 @@ class Simulation:
             self.integrator = RungeKutta4()
         else:
             self.integrator = GeneralizedAlpha(case.spectral_radius, case.newton_tolerance)
-        self._held = [np.zeros(6) for _ in free]
+        self.system.set_gravity(case.gravity)
+        self._native = self._native_kernels()
+
+    def _native_kernels(self) -> list[Backend]:
+        """Each group's backends that offer native kernels for all their loads on it, registered with
+        libhost; the group's callback then asks Python for the others' only (none: no callback)."""
+        native = []
+        for g, group in enumerate(self._groups):
+            index = {self._free[i].name: k for k, i in enumerate(group.free)}
+            group.python = []
+            for backend in group.backends:
+                kernels = backend.native_kernels(index) if hasattr(backend, "native_kernels") else None
+                if kernels is None:
+                    group.python.append(backend)
+                    continue
+                for kernel in kernels:
+                    self.system.add_kernel(g, kernel)
+                native.append(backend)
+        self.system.python_groups = {g for g, group in enumerate(self._groups) if group.python}
+        return native
+
+    def _prepare(self, t0: float, h: float) -> None:
+        """The native kernels' loads known before the step t0 -> t0 + h (h = 0: the committed state)."""
+        for backend in self._native:
+            if hasattr(backend, "prepare"):
+                backend.prepare(t0, h)
 
     def _body_groups(self) -> list[BodyGroup]:
         """The free bodies in groups nothing couples (orcawind.topology), with the prescribed bodies and
@@ -183,17 +210,14 @@ class Simulation:
         return out
 
     def _forces(self, t: float, group: int, free_states: list[BodyState]) -> list[np.ndarray]:
-        """Gravity, the body backends at the trial states, and the held turbine loads, on a group's bodies."""
+        """The loads of the group's Python backends at the trial states (libhost adds the weight, the held
+        turbine loads and the native kernels')."""
         members = self._groups[group]
         bodies = [self._free[i] for i in members.free]
         states = {b.name: b.motion.state(t) for b in members.prescribed}
         states.update({b.name: st for b, st in zip(bodies, free_states)})
-        out = []
-        for body, state, i in zip(bodies, free_states, members.free):
-            weight = body.mass.mass * self.case.gravity
-            ax, ay, _ = (state.orientation @ body.mass.cm).tolist()  # the weight acts at the centre of mass
-            out.append(self._held[i] + np.array([0.0, 0.0, -weight, -weight * ay, weight * ax, 0.0]))
-        for backend in members.backends:
+        out = [np.zeros(6) for _ in bodies]
+        for backend in members.python:
             loads = backend.trial_loads(t, states)
             for k, body in enumerate(bodies):
                 load = loads.get(body.name)
@@ -222,20 +246,19 @@ class Simulation:
     def _hold_turbine_loads(self) -> None:
         """The turbines' loads and, balanced with the bodies' inertia, their structures' reactions."""
         for i, body in enumerate(self._free):
-            self._held[i] = self._turbine_loads(body)
+            self.system.applied[i] = self._turbine_loads(body)
             self.system.reactions[i] = sum(
                 (b.reactions().get(body.name, np.zeros(6)) for _, b in self.turbines if hasattr(b, "reactions")),
                 np.zeros(6),
             )
 
-    def _known_load_change(self, t0: float, t1: float, held_before: list[np.ndarray]) -> None:
+    def _known_load_change(self, t0: float, t1: float, held_before: np.ndarray) -> None:
         """How much the loads change over the step t0 -> t1 whatever the motion: the turbines' held loads,
         and what the body backends know ahead (the wave excitation). Newton's first iterate starts from it
         (lh_bind_load_change); called after the new loads are held."""
         change = self.system.load_change
         index = {b.name: i for i, b in enumerate(self._free)}
-        for i in range(len(self._free)):
-            change[i] = self._held[i] - held_before[i]
+        change[...] = self.system.applied - held_before
         for _, backend in self.body_backends:
             for name, part in backend.load_change(t0, t1).items() if hasattr(backend, "load_change") else ():
                 if name in index:
@@ -297,6 +320,7 @@ class Simulation:
             backend.initialize(0.0, states)
         if self.system is not None:
             self._hold_turbine_loads()
+            self._prepare(0.0, 0.0)
             self.integrator.start(self.system, 0.0, self._forces)
             states = self.states(0.0)
         self._n, self._t = 0, 0.0
@@ -311,11 +335,12 @@ class Simulation:
             for _, backend in self.turbines:
                 backend.advance(t, targets)
         if self.system is not None:
-            held_before = list(self._held)
+            held_before = self.system.applied.copy()
             self._hold_turbine_loads()
             self._known_load_change(t_prev, t, held_before)
             if (n - 1) % self._refresh == 0:  # Newton's matrix need not be current: it converges
                 self._k, self._c = self._linearization()
+            self._prepare(t_prev, t - t_prev)
             self.integrator.step(self.system, t_prev, t - t_prev, self._forces, self._k, self._c)
         states = self.states(t)
         for _, backend in self.body_backends:
@@ -410,7 +435,6 @@ class Simulation:
             arrays.update({f"bodies.{k}": v for k, v in self.system.arrays().items()})
             arrays["integrator"] = self.integrator.save(self.system)
             arrays["iteration_stiffness"], arrays["iteration_damping"] = self._k, self._c
-            arrays["held_loads"] = np.array(self._held)
         ckpt.write(Path(path), self.case.data, arrays)
 
     def _state_call(self, backend: Backend, name: str):
@@ -438,7 +462,6 @@ class Simulation:
             self.system.set_arrays({k: content[f"bodies.{k}"] for k in self.system.ARRAYS})
             self.integrator.resume(self.system, self._forces, content["integrator"])
             self._k, self._c = content["iteration_stiffness"], content["iteration_damping"]
-            self._held = list(content["held_loads"])
         n, t = content["loop"]
         self._n, self._t = int(n), float(t)
 

@@ -4,7 +4,8 @@ Each free body has six coordinates q = (x, y, z of its reference point, roll, pi
 R = Rz(yaw) Ry(pitch) Rx(roll), and the Newton-Euler equations about its reference point, with no
 small-angle shortcut and its A_inf on the mass side. Those equations, and the generalized-alpha
 step, are libhost's (`libhost/`); both integrators step the same equations, so they can be compared.
-The loads come back from Python through a callback at every trial state."""
+At every trial state libhost adds the held loads, the weight and the native kernels' loads (backends
+with a native library: their trial loads without Python) to what a Python callback gives for the rest."""
 
 from __future__ import annotations
 
@@ -24,6 +25,22 @@ from .errors import OrcawindError
 
 # (t, group, states of the group's bodies) -> forces and moments on each of them about its reference point, global
 ForceFunction = Callable[[float, int, list[BodyState]], list[np.ndarray]]
+
+
+@dataclass
+class Kernel:
+    """A native load kernel for libhost (libhost.h's lh_kernel_fn): addresses of its functions and of its
+    instance, and the object that owns them (kept alive as long as libhost may call them)."""
+
+    loads: int  # lh_kernel_fn
+    error: int  # lh_kernel_error_fn, 0: none
+    user: int
+    owner: object
+
+
+def address(ffi: cffi.FFI, pointer) -> int:
+    """A cdata pointer of any FFI as a plain address, for another FFI."""
+    return int(ffi.cast("uintptr_t", pointer))
 
 
 class ConvergenceError(OrcawindError):
@@ -86,6 +103,7 @@ class BodySystem:
         self.forces = np.zeros((n, 6))
         self.reactions = np.zeros((n, 6))  # held over a step, balanced with the inertia (lh_bind_reactions)
         self.load_change = np.zeros((n, 6))  # over the next step, not from the motion (lh_bind_load_change)
+        self.applied = np.zeros((n, 6))  # held over a step, added at every evaluation (lh_bind_applied)
         self.coupling = np.zeros((6 * n, 6 * n)) if coupling is None else np.asarray(coupling, float)
         for group in self.groups:
             dofs = slice(6 * group.start, 6 * group.stop)
@@ -96,6 +114,8 @@ class BodySystem:
                     f"free bodies: added mass between the group of {self.bodies[group.start].name} and another"
                 )
         self._handles = [self._create(g) for g in range(len(self.groups))]
+        self._kernels: list[list[Kernel]] = [[] for _ in self.groups]
+        self.python_groups = set(range(len(self.groups)))  # the groups with loads from Python
         self.failure: BaseException | None = None
 
     def _create(self, g: int):
@@ -120,6 +140,7 @@ class BodySystem:
         self.check(handle, lib.lh_bind(handle, *(self._pointer(a) for a in arrays)))
         self.check(handle, lib.lh_bind_reactions(handle, self._pointer(self.reactions[rows])))
         self.check(handle, lib.lh_bind_load_change(handle, self._pointer(self.load_change[rows])))
+        self.check(handle, lib.lh_bind_applied(handle, self._pointer(self.applied[rows])))
         self.check(handle, lib.lh_place(handle))  # the states of (q0, qd0), before any loads
         return handle
 
@@ -130,6 +151,19 @@ class BodySystem:
         if status != 0:
             message = self._ffi.string(self._lib.lh_last_error(handle)).decode()
             raise (ConvergenceError if status == 2 else OrcawindError)(message)
+
+    def set_gravity(self, g: float) -> None:
+        """The bodies' weight, added by libhost at every evaluation."""
+        for handle in self._handles:
+            self.check(handle, self._lib.lh_set_gravity(handle, g))
+
+    def add_kernel(self, group: int, kernel: Kernel) -> None:
+        """A native load kernel on the group's bodies (their indices within the group, as libhost's)."""
+        ffi, handle = self._ffi, self._handles[group]
+        fn = ffi.cast("lh_kernel_fn", kernel.loads)
+        error = ffi.cast("lh_kernel_error_fn", kernel.error) if kernel.error else ffi.NULL
+        self.check(handle, self._lib.lh_add_kernel(handle, fn, error, ffi.cast("void*", kernel.user)))
+        self._kernels[group].append(kernel)
 
     def states(self, accelerations: bool = False, group: int | None = None) -> list[BodyState]:
         """The bodies (of one group, or all) as libhost last placed them (a trial state, or the committed one)."""
@@ -149,7 +183,8 @@ class BodySystem:
         return out
 
     def callbacks(self, forces: ForceFunction) -> list:
-        """The loads as one libhost callback per group; an exception is kept and raised after the call."""
+        """The loads as one libhost callback per group of `python_groups` (the others NULL: their loads all
+        libhost's own); an exception is kept and raised after the call."""
         self.failure = None
 
         def callback(group: int):
@@ -165,7 +200,7 @@ class BodySystem:
 
             return self._ffi.callback("lh_forces_fn", call)
 
-        return [callback(g) for g in range(len(self.groups))]
+        return [callback(g) if g in self.python_groups else self._ffi.NULL for g in range(len(self.groups))]
 
     def call(self, group: int, name: str, *args) -> None:
         """libhost's function `name` on the group's instance, raising what its callback raised."""
@@ -186,6 +221,7 @@ class BodySystem:
         "angular_acceleration",
         "forces",
         "reactions",
+        "applied",
     )
 
     def arrays(self) -> dict[str, np.ndarray]:
@@ -273,7 +309,7 @@ class RungeKutta4:
         self._callbacks = system.callbacks(forces)
         for group in range(len(system.groups)):
             dofs = self._dofs(system, group)
-            self._accelerations(system, group, t, system.q[dofs].copy(), system.qd[dofs].copy())
+            self._accelerations(system, group, t, t, system.q[dofs].copy(), system.qd[dofs].copy())
 
     def save(self, system: BodySystem) -> np.ndarray:
         return np.zeros(0)  # explicit: the body arrays are the whole state
@@ -285,10 +321,12 @@ class RungeKutta4:
     def _dofs(system: BodySystem, group: int) -> slice:
         return slice(6 * system.groups[group].start, 6 * system.groups[group].stop)
 
-    def _accelerations(self, system: BodySystem, group: int, t: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+    def _accelerations(
+        self, system: BodySystem, group: int, t0: float, t: float, q: np.ndarray, qd: np.ndarray
+    ) -> np.ndarray:
         dofs = self._dofs(system, group)
         system.q[dofs], system.qd[dofs] = q, qd
-        system.call(group, "lh_accelerations", t, self._callbacks[group], system._ffi.NULL)
+        system.call(group, "lh_accelerations", t0, t, self._callbacks[group], system._ffi.NULL)
         return system.qdd[dofs].copy()
 
     def step(
@@ -298,7 +336,7 @@ class RungeKutta4:
             dofs = self._dofs(system, group)
 
             def a(time: float, q: np.ndarray, v: np.ndarray, group: int = group) -> np.ndarray:
-                return self._accelerations(system, group, time, q, v)
+                return self._accelerations(system, group, t, time, q, v)
 
             q, v = system.q[dofs].copy(), system.qd[dofs].copy()
             k1q, k1v = v, a(t, q, v)

@@ -52,7 +52,15 @@ def test_libhost_refuses_bad_bodies_and_calls():
     body = FreeBody("b", np.zeros(3), MassProperties(1e3, np.zeros(3), np.eye(3) * 1e3), np.zeros((6, 6)))
     system = BodySystem([body], np.zeros(6), np.zeros(6))
     status = lib.lh_step(system._handles[0], 0.0, 0.1, zeros, zeros, ffi.NULL, ffi.NULL)
-    assert status == 1 and "callback" in ffi.string(lib.lh_last_error(system._handles[0])).decode()
+    assert status == 1 and "before lh_start" in ffi.string(lib.lh_last_error(system._handles[0])).decode()
+    handle = system._handles[0]
+    for call, expected in [
+        (lambda: lib.lh_add_kernel(handle, ffi.NULL, ffi.NULL, ffi.NULL), "null kernel"),
+        (lambda: lib.lh_set_gravity(handle, float("nan")), "non-finite g"),
+        (lambda: lib.lh_bind_applied(handle, ffi.NULL), "lh_bind_applied: null array"),
+        (lambda: lib.lh_accelerations(handle, 1.0, 0.5, ffi.NULL, ffi.NULL), "before the step's start"),
+    ]:
+        assert call() == 1 and expected in ffi.string(lib.lh_last_error(handle)).decode()
 
 
 def test_a_failing_load_callback_surfaces_as_the_python_error():
@@ -93,7 +101,7 @@ def test_libhost_couples_two_bodies_through_their_cross_added_mass():
     from orcawind.integrate import GeneralizedAlpha
 
     ffi, lib = _host()
-    assert lib.lh_version() == lib.LH_VERSION_MAJOR * 1000 + lib.LH_VERSION_MINOR == 3
+    assert lib.lh_version() == lib.LH_VERSION_MAJOR * 1000 + lib.LH_VERSION_MINOR == 4
     rng = np.random.default_rng(4)
     inertia = [np.diag([3e3, 4e3, 5e3]), np.diag([2e3, 6e3, 7e3])]
     bodies = [FreeBody(f"b{k}", np.zeros(3), MassProperties(m, np.zeros(3), i), np.eye(6) * 50.0)

@@ -16,7 +16,10 @@
  *
  * Every call returns an lh_status; errors are kept per instance (lh_last_error).
  *
- * Versions: 0.3 (this one) adds lh_bind_load_change, Newton's first iterate from the loads' change
+ * Versions: 0.4 (this one) adds native load kernels (lh_add_kernel: another library's trial loads,
+ * called without the host's Python), the weight (lh_set_gravity) and the held loads (lh_bind_applied)
+ * added by the kernel itself, so that the Python callback is optional (NULL: none), and the step's start t0
+ * to lh_accelerations; 0.3 added lh_bind_load_change, Newton's first iterate from the loads' change
  * known before the step; 0.2 took the full (6 count)^2 added-mass matrix in
  * lh_create, so that bodies coupled hydrodynamically (multi-body WAMIT data) carry their cross
  * terms, and added lh_version; 0.1 took 36 values per body.
@@ -30,7 +33,7 @@ extern "C" {
 
 /* cffi-begin */
 #define LH_VERSION_MAJOR 0
-#define LH_VERSION_MINOR 3
+#define LH_VERSION_MINOR 4
 
 /* LH_VERSION_MAJOR * 1000 + LH_VERSION_MINOR of the library itself (to check it matches this header). */
 int lh_version(void);
@@ -39,6 +42,16 @@ typedef enum { LH_OK = 0, LH_ERR_ARGUMENT = 1, LH_ERR_NOT_CONVERGED = 2, LH_ERR_
 
 /* Fill the bound forces for the bound trial states at time t; non-zero stops the step. */
 typedef int (*lh_forces_fn)(void* user, double t);
+
+/* A native load kernel: another library's loads at the trial states, called at every evaluation after
+ * the callback, with t0 the start of the step the trial time t lies in (t0 = t: the committed state), and
+ * the bound arrays of the trial states (q 6, position 3, rotation 9, velocity 3, angular velocity 3 per
+ * body). It adds its loads (6 per body, global, about the reference points) to `forces`; non-zero stops
+ * the step with the message its lh_kernel_error_fn gives. */
+typedef int (*lh_kernel_fn)(void* user, double t0, double t, const double* q, const double* position,
+                            const double* rotation, const double* velocity, const double* angular_velocity,
+                            double* forces);
+typedef const char* (*lh_kernel_error_fn)(void* user);
 
 typedef struct lh_bodies lh_bodies;
 
@@ -71,6 +84,19 @@ int lh_bind_reactions(lh_bodies* bodies, double* reactions);
  * within the tolerance. */
 int lh_bind_load_change(lh_bodies* bodies, double* change);
 
+/* Optional: loads held over a step (6 each, global, about the reference point), such as the turbines';
+ * added at every evaluation. */
+int lh_bind_applied(lh_bodies* bodies, double* applied);
+
+/* The weight (mass times g, down -z, at the centre of mass) added at every evaluation; 0 (the default):
+ * none, the callback's to give. */
+int lh_set_gravity(lh_bodies* bodies, double g);
+
+/* A native load kernel for the evaluations from now on, after those added before (lh_kernel_fn);
+ * `error` may be NULL. lh_clear_kernels removes them all. */
+int lh_add_kernel(lh_bodies* bodies, lh_kernel_fn kernel, lh_kernel_error_fn error, void* user);
+int lh_clear_kernels(lh_bodies* bodies);
+
 /* Fill the bound position, rotation, velocity and angular velocity from the bound q and qd (after
  * the caller set them: before the first start, or to restart from a new state). */
 int lh_place(lh_bodies* bodies);
@@ -79,10 +105,14 @@ int lh_place(lh_bodies* bodies);
  * stops when |correction| <= tolerance |acceleration| (2-norms). */
 int lh_set_scheme(lh_bodies* bodies, double rho_inf, double tolerance, int max_iterations);
 
-/* The accelerations qdd of the bound (q, qd) at time t (the loads called back once). */
-int lh_accelerations(lh_bodies* bodies, double t, lh_forces_fn forces, void* user);
+/* Every evaluation's loads: the callback's (if `forces` is not NULL; else none), then the applied loads,
+ * the weight and the kernels' added to the bound forces. */
 
-/* Start: lh_accelerations, and the state generalized-alpha carries. */
+/* The accelerations qdd of the bound (q, qd) at time t, within the step that started at t0 (t0 = t: the
+ * committed state; the loads evaluated once). */
+int lh_accelerations(lh_bodies* bodies, double t0, double t, lh_forces_fn forces, void* user);
+
+/* Start: lh_accelerations at t0 = t, and the state generalized-alpha carries. */
 int lh_start(lh_bodies* bodies, double t, lh_forces_fn forces, void* user);
 
 /* One step t -> t + h of the bound state; stiffness and damping ((6 n)^2 row-major) are the loads'

@@ -73,6 +73,25 @@ LH_EXPORT int lh_bind_load_change(lh_bodies* bodies, double* change) {
     });
 }
 
+LH_EXPORT int lh_bind_applied(lh_bodies* bodies, double* applied) {
+    return guarded(bodies, [&](host::Bodies& b) {
+        if (!applied) throw std::invalid_argument("lh_bind_applied: null array");
+        b.bind_applied(applied);
+    });
+}
+
+LH_EXPORT int lh_set_gravity(lh_bodies* bodies, double g) {
+    return guarded(bodies, [&](host::Bodies& b) { b.set_gravity(g); });
+}
+
+LH_EXPORT int lh_add_kernel(lh_bodies* bodies, lh_kernel_fn kernel, lh_kernel_error_fn error, void* user) {
+    return guarded(bodies, [&](host::Bodies& b) { b.add_kernel(kernel, error, user); });
+}
+
+LH_EXPORT int lh_clear_kernels(lh_bodies* bodies) {
+    return guarded(bodies, [&](host::Bodies& b) { b.clear_kernels(); });
+}
+
 LH_EXPORT int lh_place(lh_bodies* bodies) {
     return guarded(bodies, [&](host::Bodies& b) { b.place_bound(); });
 }
@@ -81,26 +100,20 @@ LH_EXPORT int lh_set_scheme(lh_bodies* bodies, double rho_inf, double tolerance,
     return guarded(bodies, [&](host::Bodies& b) { b.set_scheme(rho_inf, tolerance, max_iterations); });
 }
 
-LH_EXPORT int lh_accelerations(lh_bodies* bodies, double t, lh_forces_fn forces, void* user) {
+LH_EXPORT int lh_accelerations(lh_bodies* bodies, double t0, double t, lh_forces_fn forces, void* user) {
     return guarded(bodies, [&](host::Bodies& b) {
-        if (!forces) throw std::invalid_argument("null callback");
-        b.accelerations(t, forces, user);
+        if (!(t >= t0)) throw std::invalid_argument("lh_accelerations: t before the step's start t0");
+        b.accelerations(t0, t, forces, user);
     });
 }
 
 LH_EXPORT int lh_start(lh_bodies* bodies, double t, lh_forces_fn forces, void* user) {
-    return guarded(bodies, [&](host::Bodies& b) {
-        if (!forces) throw std::invalid_argument("null callback");
-        b.start(t, forces, user);
-    });
+    return guarded(bodies, [&](host::Bodies& b) { b.start(t, forces, user); });
 }
 
 LH_EXPORT int lh_step(lh_bodies* bodies, double t, double h, const double* stiffness, const double* damping,
                       lh_forces_fn forces, void* user) {
-    return guarded(bodies, [&](host::Bodies& b) {
-        if (!forces) throw std::invalid_argument("null callback");
-        b.step(t, h, stiffness, damping, forces, user);
-    });
+    return guarded(bodies, [&](host::Bodies& b) { b.step(t, h, stiffness, damping, forces, user); });
 }
 
 LH_EXPORT int lh_iterations(const lh_bodies* bodies) { return bodies ? bodies->bodies.iterations() : -1; }

@@ -1,6 +1,7 @@
 // Free rigid bodies and their generalized-alpha step (see libhost.h).
 #include "bodies.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -65,6 +66,7 @@ Bodies::Bodies(int count, const double* origin, const double* mass, const double
         if (!body.origin.allFinite() || !c.allFinite() || !body.inertia.allFinite())
             throw std::invalid_argument(what + "non-finite mass properties");
         body.first_moment = mass[b] * c;
+        body.mass = mass[b], body.cm = c;
         body.spatial.setZero();
         body.spatial.topLeftCorner<3, 3>() = mass[b] * Mat3::Identity();
         body.spatial.topRightCorner<3, 3>() = -mass[b] * skew(c);
@@ -123,9 +125,42 @@ void Bodies::place_bound() {
     place(q0_, qd0_);
 }
 
-void Bodies::evaluate(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, lh_forces_fn fn, void* user) {
+void Bodies::set_gravity(double g) {
+    if (!std::isfinite(g)) throw std::invalid_argument("lh_set_gravity: non-finite g");
+    gravity_ = g;
+}
+
+void Bodies::add_kernel(lh_kernel_fn kernel, lh_kernel_error_fn error, void* user) {
+    if (!kernel) throw std::invalid_argument("lh_add_kernel: null kernel");
+    kernels_.push_back({kernel, error, user});
+}
+
+void Bodies::add_loads(double t0, double t) {
+    for (std::size_t b = 0; b < bodies_.size(); ++b) {
+        double* f = forces_ + 6 * b;
+        if (applied_)
+            for (int i = 0; i < 6; ++i) f[i] += applied_[6 * b + i];
+        if (gravity_ != 0) {  // the weight at the centre of mass
+            const double weight = bodies_[b].mass * gravity_;
+            const Vec3 arm = kin_[b].rotation * bodies_[b].cm;
+            f[2] -= weight, f[3] -= weight * arm.y(), f[4] += weight * arm.x();
+        }
+    }
+    for (const Kernel& k : kernels_)
+        if (k.loads(k.user, t0, t, q_, position_, rotation_, velocity_, angular_velocity_, forces_) != 0)
+            throw std::runtime_error(std::string("callback: ") +
+                                     (k.error ? k.error(k.user) : "a native load kernel failed"));
+}
+
+void Bodies::evaluate(double t0, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, lh_forces_fn fn,
+                      void* user) {
     place(q, qd);
-    if (fn(user, t) != 0) throw std::runtime_error("callback: the loads could not be evaluated");
+    if (fn) {
+        if (fn(user, t) != 0) throw std::runtime_error("callback: the loads could not be evaluated");
+    } else {
+        std::fill(forces_, forces_ + n_, 0.0);
+    }
+    add_loads(t0, t);
     mt_.setZero();
     for (std::size_t b = 0; b < bodies_.size(); ++b) {
         Mat6 mt;
@@ -158,12 +193,12 @@ void Bodies::read_reactions() {
     if (!r_.allFinite()) throw std::invalid_argument("non-finite reactions");
 }
 
-void Bodies::accelerations(double t, lh_forces_fn fn, void* user) {
+void Bodies::accelerations(double t0, double t, lh_forces_fn fn, void* user) {
     if (!q_) throw std::invalid_argument("arrays not bound (lh_bind)");
     q0_ = Eigen::Map<Eigen::VectorXd>(q_, n_);
     qd0_ = Eigen::Map<Eigen::VectorXd>(qd_, n_);
     read_reactions();
-    evaluate(t, q0_, qd0_, fn, user);
+    evaluate(t0, t, q0_, qd0_, fn, user);
     lu_.compute(mt_);
     a0_ = lu_.solve(f_ + r_);
     Eigen::Map<Eigen::VectorXd>(qdd_, n_) = a0_;
@@ -171,7 +206,7 @@ void Bodies::accelerations(double t, lh_forces_fn fn, void* user) {
 }
 
 void Bodies::start(double t, lh_forces_fn fn, void* user) {
-    accelerations(t, fn, user);
+    accelerations(t, t, fn, user);
     mt0_ = mt_, f0_ = f_, r0_ = r_;
     started_ = true;
 }
@@ -205,7 +240,7 @@ void Bodies::step(double t, double h, const double* stiffness, const double* dam
         ++iterations_;
         q_trial_ = q_known_ + (h * h * b) * a_;
         qd_trial_ = qd_known_ + (h * g) * a_;
-        evaluate(t + h, q_trial_, qd_trial_, fn, user);
+        evaluate(t, t + h, q_trial_, qd_trial_, fn, user);
         work_ = (1 - am) * (mt_ * a_ - r_) - (1 - af) * f_ + history_;
         delta_ = lu_.solve(work_);
         if (delta_.squaredNorm() <= tolerance_ * tolerance_ * std::max(a_.squaredNorm(), 1e-6)) break;

@@ -24,6 +24,8 @@ struct Body {
     Vec3 origin;
     Mat6 spatial;       // rigid-body mass matrix about the reference point, body frame
     Vec3 first_moment;  // m c, body frame
+    double mass;
+    Vec3 cm;            // body frame
     Mat3 inertia;       // about the reference point, body frame
     Mat6 added;         // its own block of the added mass: global, constant
     // (Mt, f) with Mt qdd = f for the loads `force` about the reference point
@@ -38,10 +40,14 @@ public:
               double* angular_velocity, double* angular_acceleration, double* forces);
     void bind_reactions(double* reactions) { reactions_ = reactions; }
     void bind_load_change(double* change) { load_change_ = change; }
+    void bind_applied(double* applied) { applied_ = applied; }
+    void set_gravity(double g);
+    void add_kernel(lh_kernel_fn kernel, lh_kernel_error_fn error, void* user);
+    void clear_kernels() { kernels_.clear(); }
     void set_scheme(double rho_inf, double tolerance, int max_iterations);
     void place(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
     void place_bound();
-    void accelerations(double t, lh_forces_fn fn, void* user);
+    void accelerations(double t0, double t, lh_forces_fn fn, void* user);
     void start(double t, lh_forces_fn fn, void* user);
     void step(double t, double h, const double* stiffness, const double* damping, lh_forces_fn fn, void* user);
     int iterations() const { return iterations_; }
@@ -51,8 +57,10 @@ public:
     std::string error;
 
 private:
-    // the trial state (q, qd) into the bound arrays, the loads called back, (Mt, f) assembled
-    void evaluate(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, lh_forces_fn fn, void* user);
+    // the trial state (q, qd) into the bound arrays, the loads (callback, applied, weight, kernels), (Mt, f)
+    void evaluate(double t0, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, lh_forces_fn fn,
+                  void* user);
+    void add_loads(double t0, double t);
     void write_angular_acceleration(const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd);
     void read_reactions();  // r_ from the bound array (zero when none is bound)
 
@@ -62,6 +70,14 @@ private:
     double *velocity_ = nullptr, *angular_velocity_ = nullptr, *angular_acceleration_ = nullptr, *forces_ = nullptr;
     double* reactions_ = nullptr;
     double* load_change_ = nullptr;
+    double* applied_ = nullptr;
+    double gravity_ = 0;
+    struct Kernel {
+        lh_kernel_fn loads;
+        lh_kernel_error_fn error;
+        void* user;
+    };
+    std::vector<Kernel> kernels_;
     double am_ = 0, af_ = 0, gamma_ = 0, beta_ = 0, tolerance_ = 1e-4;
     int max_iterations_ = 20, iterations_ = 0;
     bool started_ = false;

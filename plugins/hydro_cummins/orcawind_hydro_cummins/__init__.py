@@ -214,6 +214,7 @@ class Cummins:
         self._load = np.zeros(6)
         self._last_trial = (np.nan, None, None, None)
         self._time = 0.0
+        self._kernel = None  # libcummins, once the host takes the trial loads from it
 
     # --- the host's interface ------------------------------------------------------------------
     def coupled_bodies(self) -> list[list[str]]:
@@ -229,6 +230,26 @@ class Cummins:
         damping = self.linear_damping + 2.0 * self.quadratic_damping * np.abs(self._velocity_now[own])[None, :]
         cross = {key: (k, self._cross(self._instant)[key]) for key, k in self._cross(self.stiffness).items()}
         return {self.body: (self.restoring + self.stiffness[:, own], damping + self._instant[:, own]), **cross}
+
+    def native_kernels(self, index: Mapping[str, int]) -> list | None:
+        """Its trial loads as a libcummins kernel on the host's bodies (`index`: their libhost indices)."""
+        from .native import TrialKernel
+
+        if not set(self.members) <= set(index):
+            return None
+        self._kernel = TrialKernel(
+            [index[name] for name in self.members],
+            np.array([self.origins[name] for name in self.members]),
+            list(self.members).index(self.body),
+            stiffness=self.stiffness, instant=self._instant, restoring=self.restoring, buoyancy=self.buoyancy,
+            linear_damping=self.linear_damping, quadratic_damping=self.quadratic_damping,
+        )  # fmt: skip
+        return [self._kernel.kernel()]
+
+    def prepare(self, t0: float, h: float) -> None:
+        """The kernel's motion-independent loads at the times the integrators evaluate in t0 -> t0 + h."""
+        times = [t0] if h == 0 else [t0, t0 + 0.5 * h, t0 + h]
+        self._kernel.prepare(times, np.array([self._wave(t)[1:] + self.preload - self._past for t in times]))
 
     def _cross(self, rows: np.ndarray) -> dict[tuple[str, str], np.ndarray]:
         """The blocks of this body's rows (6 x 6 per body it couples) on the other bodies' motion."""
@@ -279,7 +300,8 @@ class Cummins:
 
     def advance(self, t: float, bodies: Mapping[str, BodyState]) -> None:
         q, u = self._motion(bodies)
-        t_trial, q_trial, u_trial, load = self._last_trial  # the integrator's last trial is usually the end state
+        # the integrator's last trial is usually the end state
+        t_trial, q_trial, u_trial, load = self._kernel.last() if self._kernel else self._last_trial
         if t_trial != t or not (np.array_equal(u, u_trial) and np.array_equal(q, q_trial)):
             load = self.trial_loads(t, bodies)[self.body]
         self._load = load

@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(liblumped VERSION 0.1.0 LANGUAGES CXX)
+project(liblumped VERSION 0.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -9,7 +9,7 @@ endif()
 
 include("${CMAKE_CURRENT_LIST_DIR}/../../../cmake/eigen.cmake")
 
-add_library(lumped SHARED src/api.cpp src/solve.cpp src/state.cpp src/system.cpp)
+add_library(lumped SHARED src/api.cpp src/coupling.cpp src/solve.cpp src/state.cpp src/system.cpp)
 target_include_directories(lumped PUBLIC include PRIVATE src)
 target_link_libraries(lumped PRIVATE Eigen3::Eigen)
 set_target_properties(lumped PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

@@ -218,6 +218,7 @@ class Lumped:
         self.weight = sum(line.length * (md.line_types[line.type].mass_per_length) for line in md.lines) * case.gravity
         self._time = 0.0
         self._trials: dict[int, tuple] = {}  # group -> (t, positions, velocities) of its last trial step
+        self._couplings: dict[int, object] = {}  # group -> its native kernel (Coupling), stepped by the host
         self._loads: dict[str, np.ndarray] = {}
 
     @staticmethod
@@ -300,13 +301,29 @@ class Lumped:
         self._time = t0
         self._loads = self._all_loads(bodies)
 
+    def native_kernels(self, index: Mapping[str, int]) -> list | None:
+        """The groups riding on the host's bodies (`index`: their libhost indices) as liblumped kernels,
+        if every such group rides on those bodies only."""
+        groups = [g for g, group in enumerate(self.system.groups) if not group.bodies.isdisjoint(index)]
+        if any(not self.system.groups[g].bodies <= set(index) for g in groups):
+            return None
+        kernels = []
+        for g in groups:
+            group = self.system.groups[g]
+            points = [self.coupled[row] for row in group.rows]
+            local = np.array([self.local[p] for p in points]).reshape(-1, 3)
+            coupling = group.system.coupling(len(index), [index[self.bodies[p]] for p in points], local)
+            self._couplings[g] = coupling
+            kernels.append(coupling.kernel())
+        return kernels
+
     def trial_loads(self, t: float, bodies: Mapping[str, BodyState]) -> dict[str, np.ndarray]:
         """Trial steps of the groups whose points ride on the bodies given (the host's group of them)."""
         if t <= self._time:  # the committed state itself (an integrator's start)
             return self._loads
         out = {}
         for g, group in enumerate(self.system.groups):
-            if group.bodies.isdisjoint(bodies):
+            if group.bodies.isdisjoint(bodies) or g in self._couplings:
                 continue
             x, v = self._kinematics(bodies, group.rows)
             group.system.set_coupled(x, v)
@@ -318,8 +335,15 @@ class Lumped:
     def advance(self, t: float, bodies: Mapping[str, BodyState]) -> None:
         for g, group in enumerate(self.system.groups):
             x, v = self._kinematics(bodies, group.rows)
-            trial = self._trials.get(g)
-            if trial is not None and trial[0] == t and np.array_equal(trial[1], x) and np.array_equal(trial[2], v):
+            if g in self._couplings:  # its last trial, in libhost: the end state
+                last, xt, vt = self._couplings[g].last()
+                same = abs(last - t) <= 1e-9 * max(1.0, abs(t))  # t0 + h in libhost: t but for the rounding
+                same = same and max(np.abs(xt - x).max(initial=0.0), np.abs(vt - v).max(initial=0.0)) <= 1e-9
+            else:
+                trial = self._trials.get(g)
+                same = trial is not None and trial[0] == t
+                same = same and np.array_equal(trial[1], x) and np.array_equal(trial[2], v)
+            if same:
                 group.system.commit()  # the host's last trial was this state
             else:
                 group.system.set_coupled(x, v)

@@ -13,6 +13,7 @@ import cffi
 import numpy as np
 
 from orcawind.errors import OrcawindError
+from orcawind.integrate import Kernel, address
 
 FIXED, COUPLED, FREE = 0, 1, 2
 IMPLICIT, EXPLICIT = 0, 1
@@ -234,3 +235,37 @@ class LumpedSystem:
     @property
     def iterations(self) -> int:
         return self._lib.lm_iterations(self._handle)
+
+    def coupling(self, bodies: int, body: list[int], local: np.ndarray) -> Coupling:
+        """The system on the host's bodies as a libhost kernel (lumped.h's lm_coupling): coupled point i
+        fixed to libhost body body[i] at local[i] (body frame)."""
+        return Coupling(self, bodies, body, local)
+
+
+class Coupling:
+    """A LumpedSystem stepped by the host's Newton iterations from inside libhost (lm_coupling_loads)."""
+
+    def __init__(self, system: LumpedSystem, bodies: int, body: list[int], local: np.ndarray):
+        ffi, lib = self._ffi, self._lib = system._ffi, system._lib
+        self.system = system  # the coupling points into it
+        local = np.ascontiguousarray(local, float).reshape(-1, 3)
+        error = ffi.new("char[]", 256)
+        handle = lib.lm_coupling_create(
+            system._handle, bodies, ffi.new("int[]", body), system._pointer(local), error, 256
+        )
+        if handle == ffi.NULL:
+            raise MooringError(f"mooring coupling: {ffi.string(error).decode()}")
+        self._handle = ffi.gc(handle, lib.lm_coupling_destroy)
+        self._x, self._v, self._t = np.zeros((len(body), 3)), np.zeros((len(body), 3)), ffi.new("double*")
+
+    def kernel(self) -> Kernel:
+        ffi, lib = self._ffi, self._lib
+        return Kernel(
+            address(ffi, lib.lm_coupling_loads), address(ffi, lib.lm_coupling_error), address(ffi, self._handle), self
+        )
+
+    def last(self) -> tuple[float, np.ndarray, np.ndarray]:
+        """Its last trial step: the time (NaN: none) and the coupled points' positions and velocities."""
+        x, v = self.system._pointer(self._x), self.system._pointer(self._v)
+        self._lib.lm_coupling_last(self._handle, self._t, x, v)
+        return self._t[0], self._x.copy(), self._v.copy()

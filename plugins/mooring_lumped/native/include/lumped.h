@@ -35,7 +35,7 @@ extern "C" {
 
 /* cffi-begin */
 #define LM_VERSION_MAJOR 0
-#define LM_VERSION_MINOR 1
+#define LM_VERSION_MINOR 2
 
 typedef enum {
     LM_OK = 0,
@@ -178,6 +178,21 @@ int lm_iterations(const lm_system* system);
  * lines and winches; another one is refused (LM_ERR_ARGUMENT) and may leave this one unusable. */
 int lm_save_state(const lm_system* system, double* state, int* size);
 int lm_restore_state(lm_system* system, const double* state, int size);
+/* The system riding on a host's rigid bodies, as a native load kernel for libhost (its lh_kernel_fn and
+ * lh_kernel_error_fn, libhost.h): each coupled point, in order, fixed to body `body[i]` (0 to bodies - 1)
+ * at `local[3 i]` (body frame, from the body's reference point). At each trial time t past the step's
+ * start t0 the kernel places the coupled points, takes a trial step of t - t0 and adds the points' forces
+ * to their bodies' loads; at t = t0 it adds the committed state's. The system must outlive the coupling. */
+typedef struct lm_coupling lm_coupling;
+lm_coupling* lm_coupling_create(lm_system* system, int bodies, const int* body, const double* local, char* error,
+                                int error_size);
+void lm_coupling_destroy(lm_coupling* coupling);
+int lm_coupling_loads(void* coupling, double t0, double t, const double* q, const double* position,
+                      const double* rotation, const double* velocity, const double* angular_velocity,
+                      double* forces);
+const char* lm_coupling_error(void* coupling);
+/* Its last trial step: the time (NaN: none yet) and the coupled points' positions and velocities (3 each). */
+int lm_coupling_last(const lm_coupling* coupling, double* t, double* positions, double* velocities);
 /* cffi-end */
 
 #ifdef __cplusplus

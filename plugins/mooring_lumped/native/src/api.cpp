@@ -4,11 +4,7 @@
 #include <new>
 #include <stdexcept>
 
-#include "system.hpp"
-
-struct lm_system {
-    lumped::System system;
-};
+#include "handle.hpp"
 
 namespace {
 
