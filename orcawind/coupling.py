@@ -175,7 +175,8 @@ class Simulation:
                     continue
                 for kernel in kernels:
                     self.system.add_kernel(g, kernel)
-                native.append(backend)
+                if backend not in native:  # a mooring may serve several groups
+                    native.append(backend)
         self.system.python_groups = {g for g, group in enumerate(self._groups) if group.python}
         return native
 

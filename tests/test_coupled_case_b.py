@@ -16,9 +16,9 @@ CASE = ROOT / "validation" / "openfast_case_b.toml"  # the reference's wind box 
 # (docs/validation.md marks every miss). Here a standard deviation is held to 4 % (RotSpeed's to 5 %,
 # the thrust's to its own issue's 3 %):
 # a perturbation at the rounding parts this run from its neighbours after a few hundred seconds
-# (ROSCO's switching), and the neighbours' standard deviations differ by up to 2.7 % (docs/
+# (ROSCO's switching), and the neighbours' standard deviations differ by up to 2.5 % (docs/
 # validation.md, "How much the statistics move"): another compiler or BLAS is another neighbour. Here
-# (numpy's BLAS on one thread, tests/conftest.py) it is the report's own run: FAIRTEN1's std +3.3 %.
+# (numpy's BLAS on one thread, tests/conftest.py) it is the report's own run: RotSpeed's std -3.5 %.
 CHECKS = {
     "RotSpeed": (0.01, 0.05),
     "GenPwr": (0.02, 0.04),
@@ -32,7 +32,7 @@ CHECKS = {
     "FAIRTEN3": (0.02, 0.04),
 }
 # The same wind box and wave record: the time series themselves agree (correlation over t >= 200 s;
-# measured 0.992, 0.997, 0.997, 0.996, 0.994, 0.993, 0.981; 0.990-0.997 and 0.972 on two BLAS threads).
+# measured 0.994, 0.998, 0.997, 0.998, 0.996, 0.991, 0.963; the last build's 0.992-0.997 and 0.981).
 CORRELATION = {
     "RotSpeed": 0.98, "BldPitch1": 0.99, "GenPwr": 0.99, "PtfmSurge": 0.99, "PtfmPitch": 0.99, "FAIRTEN1": 0.98,
     "RtAeroFxh": 0.95,

@@ -65,7 +65,7 @@ def test_the_hydrodynamics_kernel_holds_its_body_and_refuses_unprepared_times():
     system.q[2] = 0.5
     integrator.start(system, 0.0, None)
     assert system.qdd[2] == pytest.approx(-2e5 * 0.5 / (1e6 + 1e5), rel=1e-12)
-    with pytest.raises(OrcawindError, match=r"no loads prepared for t = 0\.2"):
+    with pytest.raises(OrcawindError, match=r"^hydrodynamics kernel: no loads prepared for t = 0\.2"):
         integrator.step(system, 0.0, 0.2, None, np.zeros((6, 6)), np.zeros((6, 6)))
     with pytest.raises(OrcawindError, match="non-finite matrices"):
         TrialKernel([0], np.zeros((1, 3)), 0, stiffness=zero, instant=zero, restoring=c * np.nan,

@@ -22,6 +22,9 @@ int guarded(lh_bodies* b, F&& body) {
     } catch (const std::invalid_argument& e) {
         b->bodies.error = e.what();
         return LH_ERR_ARGUMENT;
+    } catch (const host::KernelFailure& e) {
+        b->bodies.error = e.what();
+        return LH_ERR_CALLBACK;
     } catch (const std::exception& e) {
         b->bodies.error = e.what();
         return std::strstr(e.what(), "callback") ? LH_ERR_CALLBACK : LH_ERR_NOT_CONVERGED;

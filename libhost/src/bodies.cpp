@@ -148,8 +148,7 @@ void Bodies::add_loads(double t0, double t) {
     }
     for (const Kernel& k : kernels_)
         if (k.loads(k.user, t0, t, q_, position_, rotation_, velocity_, angular_velocity_, forces_) != 0)
-            throw std::runtime_error(std::string("callback: ") +
-                                     (k.error ? k.error(k.user) : "a native load kernel failed"));
+            throw KernelFailure(k.error ? k.error(k.user) : "a native load kernel failed");
 }
 
 void Bodies::evaluate(double t0, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, lh_forces_fn fn,

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,11 @@ using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+// A native load kernel's refusal: its own message, reported as LH_ERR_CALLBACK.
+struct KernelFailure : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
 
 struct Kinematics {
     Mat3 rotation, rates, rates_dot;  // R = Rz Ry Rx; w = E (roll', pitch', yaw'); dE/dt
