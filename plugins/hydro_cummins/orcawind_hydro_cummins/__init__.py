@@ -300,9 +300,10 @@ class Cummins:
 
     def advance(self, t: float, bodies: Mapping[str, BodyState]) -> None:
         q, u = self._motion(bodies)
-        # the integrator's last trial is usually the end state
+        # the integrator's last trial is usually the end state (at t0 + h: t but for the rounding)
         t_trial, q_trial, u_trial, load = self._kernel.last() if self._kernel else self._last_trial
-        if t_trial != t or not (np.array_equal(u, u_trial) and np.array_equal(q, q_trial)):
+        same = abs(t_trial - t) <= 1e-9 * max(1.0, abs(t)) and np.array_equal(u, u_trial) and np.array_equal(q, q_trial)
+        if not same:
             load = self.trial_loads(t, bodies)[self.body]
         self._load = load
         self._velocity_now = u
