@@ -27,9 +27,14 @@ CASE = Path(__file__).resolve().parents[1] / "examples" / "iea15_volturnus_case_
 # Where a profile's own time is charged, by the file it is spent in.
 PARTS = {
     "turbine (libfast: rotor, drivetrain, ROSCO)": ("orcawind/libfast.py", "orcawind_aero_bem"),
-    "mooring (liblumped and its backend)": ("orcawind_mooring_lumped",),
-    "hydrodynamics (Cummins backend)": ("orcawind_hydro_cummins",),
-    "bodies (libhost and the host's step)": ("orcawind/integrate.py", "orcawind/coupling.py", "orcawind/bodies.py"),
+    "mooring (its backend's Python)": ("orcawind_mooring_lumped",),
+    "hydrodynamics (its backend's Python)": ("orcawind_hydro_cummins",),
+    # libhost's step runs the hydrodynamics' and the mooring's native kernels (libcummins, liblumped)
+    "bodies (libhost's step with the native kernels, the host's loop)": (
+        "orcawind/integrate.py",
+        "orcawind/coupling.py",
+        "orcawind/bodies.py",
+    ),
     "recording (MCAP)": ("orcawind/io/recording.py", "mcap/", "json/"),
 }
 
