@@ -13,7 +13,7 @@ import orcawind
 from orcawind.bodies import MassProperties
 from orcawind.coupling import Simulation
 from orcawind.errors import OrcawindError
-from orcawind.integrate import BodySystem, FreeBody, GeneralizedAlpha
+from orcawind.integrate import BodySystem, FreeBody, GeneralizedAlpha, _host
 
 CASE = ROOT / "validation" / "openfast_case_b.toml"  # the reference's wind box: nothing to generate
 CHANNELS = ["PtfmSurge", "PtfmHeave", "PtfmPitch", "PtfmYaw", "HydroFxi", "HydroMyi", "FAIRTEN1", "FAIRTEN3"]
@@ -47,8 +47,9 @@ def body_system() -> BodySystem:
 
 def test_the_hydrodynamics_kernel_holds_its_body_and_refuses_unprepared_times():
     """Buoyancy equal to the weight holds a body at rest (its first start's accelerations are zero), a
-    heave offset restores as C33 z (qdd = -C33 z / (m + A33)); an evaluation at a time lc_prepare did
-    not give is refused with that time; bad matrices are refused at creation."""
+    heave offset restores as C33 z (qdd = -C33 z / (m + A33)), without the kernel the weight alone sinks
+    it; an evaluation at a time lc_prepare did not give is refused with that time; bad matrices are
+    refused at creation."""
     system = body_system()
     system.set_gravity(9.81)
     c = np.diag([0.0, 0.0, 2e5, 0.0, 0.0, 0.0])
@@ -65,6 +66,11 @@ def test_the_hydrodynamics_kernel_holds_its_body_and_refuses_unprepared_times():
     system.q[2] = 0.5
     integrator.start(system, 0.0, None)
     assert system.qdd[2] == pytest.approx(-2e5 * 0.5 / (1e6 + 1e5), rel=1e-12)
+    ffi, lib = _host()
+    assert lib.lh_clear_kernels(system._handles[0]) == 0  # the weight alone: it sinks
+    integrator.start(system, 0.0, None)
+    assert system.qdd[2] == pytest.approx(-9.81e6 / (1e6 + 1e5), rel=1e-12)
+    system.add_kernel(0, kernel.kernel())
     with pytest.raises(OrcawindError, match=r"^hydrodynamics kernel: no loads prepared for t = 0\.2"):
         integrator.step(system, 0.0, 0.2, None, np.zeros((6, 6)), np.zeros((6, 6)))
     with pytest.raises(OrcawindError, match="non-finite matrices"):

@@ -18,7 +18,7 @@
  *
  * Versions: 0.4 (this one) adds native load kernels (lh_add_kernel: another library's trial loads,
  * called without the host's Python), the weight (lh_set_gravity) and the held loads (lh_bind_applied)
- * added by the kernel itself, so that the Python callback is optional (NULL: none), and the step's start t0
+ * added by libhost itself, so that the Python callback is optional (NULL: none), and the step's start t0
  * to lh_accelerations; 0.3 added lh_bind_load_change, Newton's first iterate from the loads' change
  * known before the step; 0.2 took the full (6 count)^2 added-mass matrix in
  * lh_create, so that bodies coupled hydrodynamically (multi-body WAMIT data) carry their cross

@@ -102,15 +102,11 @@ LC_EXPORT int lc_prepare(lc_kernel* kernel, int count, const double* times, cons
     return 0;
 }
 
-LC_EXPORT int lc_loads(void* user, double /*t0*/, double t, const double* q, const double* position,
-                       const double* rotation, const double* velocity, const double* angular_velocity,
-                       double* forces) {
-    if (!user) return 1;
-    lc_kernel& k = *static_cast<lc_kernel*>(user);
-    if (!q || !position || !rotation || !velocity || !angular_velocity || !forces) {
-        k.error = "hydrodynamics kernel: null state arrays";
-        return 1;
-    }
+namespace {
+
+// F at the trial state into forces (cummins.h); 0, or 1 with the reason in k.error.
+int evaluate(lc_kernel& k, double t, const double* q, const double* position, const double* rotation,
+             const double* velocity, const double* angular_velocity, double* forces) {
     const double* match = std::find_if(k.time, k.time + k.times, [t](double ti) {
         return std::fabs(t - ti) <= 1e-9 * std::max(1.0, std::fabs(ti));
     });
@@ -152,6 +148,25 @@ LC_EXPORT int lc_loads(void* user, double /*t0*/, double t, const double* q, con
     k.load = load, k.last_time = t;
     Eigen::Map<Vec6>(forces + 6 * k.body[k.own]) += load;
     return 0;
+}
+
+}  // namespace
+
+LC_EXPORT int lc_loads(void* user, double /*t0*/, double t, const double* q, const double* position,
+                       const double* rotation, const double* velocity, const double* angular_velocity,
+                       double* forces) {
+    if (!user) return 1;
+    lc_kernel& k = *static_cast<lc_kernel*>(user);
+    if (!q || !position || !rotation || !velocity || !angular_velocity || !forces) {
+        k.error = "hydrodynamics kernel: null state arrays";
+        return 1;
+    }
+    try {
+        return evaluate(k, t, q, position, rotation, velocity, angular_velocity, forces);
+    } catch (const std::exception& e) {  // nothing crosses the C ABI
+        k.error = std::string("hydrodynamics kernel: ") + e.what();
+        return 1;
+    }
 }
 
 LC_EXPORT const char* lc_error(void* kernel) {
