@@ -10,7 +10,6 @@ with a native library: their trial loads without Python) to what a Python callba
 from __future__ import annotations
 
 import os
-import re
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
@@ -20,6 +19,7 @@ from pathlib import Path
 import cffi
 import numpy as np
 
+from . import cabi
 from .bodies import BodyState, MassProperties
 from .errors import OrcawindError
 
@@ -50,11 +50,8 @@ class ConvergenceError(OrcawindError):
 @cache
 def _host() -> tuple[cffi.FFI, object]:
     folder = Path(str(files("orcawind") / "_lib"))
-    block = re.search(r"/\* cffi-begin \*/(.*)/\* cffi-end \*/", (folder / "include" / "libhost.h").read_text(), re.S)
-    ffi = cffi.FFI()
-    ffi.cdef(block.group(1))
     path = os.environ.get("ORCAWIND_LIBHOST") or str(folder / "libhost.so")
-    lib = ffi.dlopen(path)
+    ffi, lib = cabi.load(folder / "include" / "libhost.h", path)
     header = lib.LH_VERSION_MAJOR * 1000 + lib.LH_VERSION_MINOR
     if lib.lh_version() != header:
         found, wanted = divmod(lib.lh_version(), 1000), divmod(header, 1000)

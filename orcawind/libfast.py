@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import re
 from collections.abc import Callable, Sequence
 from functools import cache
 from importlib.resources import files
@@ -12,6 +11,7 @@ from pathlib import Path
 import cffi
 import numpy as np
 
+from . import cabi
 from .errors import LibfastError
 
 KIN_SIZE = 24
@@ -34,13 +34,7 @@ def library_path() -> Path:
 
 @cache
 def _load() -> tuple[cffi.FFI, object]:
-    text = header_path().read_text()
-    block = re.search(r"/\* cffi-begin \*/(.*)/\* cffi-end \*/", text, re.S)
-    if block is None:
-        raise RuntimeError(f"{header_path()}: no cffi-begin/cffi-end block")
-    ffi = cffi.FFI()
-    ffi.cdef(block.group(1))
-    return ffi, ffi.dlopen(str(library_path()))
+    return cabi.load(header_path(), library_path())
 
 
 def ffi_lib() -> tuple[cffi.FFI, object]:

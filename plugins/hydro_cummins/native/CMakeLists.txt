@@ -1,3 +1,4 @@
+# libcummins: the Cummins backend's trial loads as a libhost kernel; builds alone or from the root.
 cmake_minimum_required(VERSION 3.18)
 project(libcummins VERSION 0.1.0 LANGUAGES CXX)
 
@@ -8,20 +9,6 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 include("${CMAKE_CURRENT_LIST_DIR}/../../../cmake/eigen.cmake")
+include("${CMAKE_CURRENT_LIST_DIR}/../../../cmake/native_library.cmake")
 
-add_library(cummins SHARED src/kernel.cpp)
-target_include_directories(cummins PUBLIC include PRIVATE src)
-target_link_libraries(cummins PRIVATE Eigen3::Eigen)
-set_target_properties(cummins PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_compile_options(cummins PRIVATE -Wall -Wextra -Wpedantic)
-if(CMAKE_BUILD_TYPE STREQUAL "Release")
-  target_compile_options(cummins PRIVATE -O3)
-endif()
-
-if(SKBUILD)
-  install(TARGETS cummins LIBRARY DESTINATION orcawind_hydro_cummins/_lib)
-  install(FILES include/cummins.h DESTINATION orcawind_hydro_cummins/_lib/include)
-else()
-  install(TARGETS cummins LIBRARY DESTINATION lib)
-  install(FILES include/cummins.h DESTINATION include)
-endif()
+orcawind_native_library(cummins SOURCES src/kernel.cpp PACKAGE orcawind_hydro_cummins HEADER cummins.h)

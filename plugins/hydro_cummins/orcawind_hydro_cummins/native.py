@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import re
 from functools import cache
 from importlib.resources import files
 from pathlib import Path
@@ -11,6 +10,7 @@ from pathlib import Path
 import cffi
 import numpy as np
 
+from orcawind import cabi
 from orcawind.errors import OrcawindError
 from orcawind.integrate import Kernel, address
 
@@ -18,10 +18,8 @@ from orcawind.integrate import Kernel, address
 @cache
 def _load() -> tuple[cffi.FFI, object]:
     folder = Path(str(files("orcawind_hydro_cummins") / "_lib"))
-    block = re.search(r"/\* cffi-begin \*/(.*)/\* cffi-end \*/", (folder / "include" / "cummins.h").read_text(), re.S)
-    ffi = cffi.FFI()
-    ffi.cdef(block.group(1))
-    return ffi, ffi.dlopen(os.environ.get("ORCAWIND_LIBCUMMINS") or str(folder / "libcummins.so"))
+    library = os.environ.get("ORCAWIND_LIBCUMMINS") or folder / "libcummins.so"
+    return cabi.load(folder / "include" / "cummins.h", library)
 
 
 class TrialKernel:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import re
 from dataclasses import dataclass
 from functools import cache
 from importlib.resources import files
@@ -12,6 +11,7 @@ from pathlib import Path
 import cffi
 import numpy as np
 
+from orcawind import cabi
 from orcawind.errors import OrcawindError
 from orcawind.integrate import Kernel, address
 
@@ -30,14 +30,8 @@ def _lib_dir() -> Path:
 
 @cache
 def _load() -> tuple[cffi.FFI, object]:
-    header = _lib_dir() / "include" / "lumped.h"
-    block = re.search(r"/\* cffi-begin \*/(.*)/\* cffi-end \*/", header.read_text(), re.S)
-    if block is None:
-        raise RuntimeError(f"{header}: no cffi-begin/cffi-end block")
-    ffi = cffi.FFI()
-    ffi.cdef(block.group(1))
-    library = os.environ.get("ORCAWIND_LIBLUMPED") or str(_lib_dir() / "liblumped.so")
-    return ffi, ffi.dlopen(library)
+    library = os.environ.get("ORCAWIND_LIBLUMPED") or _lib_dir() / "liblumped.so"
+    return cabi.load(_lib_dir() / "include" / "lumped.h", library)
 
 
 @dataclass

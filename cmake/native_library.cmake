@@ -1,0 +1,21 @@
+# orcawind_native_library(NAME SOURCES ... PACKAGE dir HEADER file): one of the wheel's C++ libraries with a C
+# ABI: warnings on, -O3 in Release, symbols hidden but the ABI's, Eigen; installed with its header into the
+# Python package `dir` (a wheel build) or into lib/ and include/ (a build on its own).
+function(orcawind_native_library name)
+  cmake_parse_arguments(ARG "" "PACKAGE;HEADER" "SOURCES" ${ARGN})
+  add_library(${name} SHARED ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC include PRIVATE src)
+  target_link_libraries(${name} PRIVATE Eigen3::Eigen)
+  set_target_properties(${name} PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic)
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    target_compile_options(${name} PRIVATE -O3)
+  endif()
+  if(SKBUILD)
+    install(TARGETS ${name} LIBRARY DESTINATION ${ARG_PACKAGE}/_lib)
+    install(FILES include/${ARG_HEADER} DESTINATION ${ARG_PACKAGE}/_lib/include)
+  else()
+    install(TARGETS ${name} LIBRARY DESTINATION lib)
+    install(FILES include/${ARG_HEADER} DESTINATION include)
+  endif()
+endfunction()
